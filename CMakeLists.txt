@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.22)
+project(vcm VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VCM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VCM_BUILD_BENCH "Build bench/ (the CGAL comparison needs libcgal-dev)" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+
+# The library: one folder per stage under src/, public headers under include/vcm/.
+file(GLOB VCM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
+add_library(vcm ${VCM_SOURCES})
+target_include_directories(vcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${NANOFLANN_INCLUDE_DIR})
+target_link_libraries(vcm PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
+target_compile_options(vcm PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(vcm PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The command-line program: one file per subcommand.
+file(GLOB VCM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/vcm/*.cpp)
+add_executable(vcm_cli ${VCM_APP_SOURCES})
+set_target_properties(vcm_cli PROPERTIES OUTPUT_NAME vcm)
+target_link_libraries(vcm_cli PRIVATE vcm CLI11::CLI11 TBB::tbb)
+target_compile_options(vcm_cli PRIVATE -Wall -Wextra)
+
+file(GLOB VCM_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
+foreach(example ${VCM_EXAMPLES})
+  get_filename_component(name ${example} NAME_WE)
+  add_executable(example_${name} ${example})
+  target_link_libraries(example_${name} PRIVATE vcm)
+endforeach()
+
+if(VCM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VCM_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,34 @@
+// include/vcm/covariance/voronoi_covariance.h — the Voronoi covariance measure of each point.
+#pragma once
+
+#include "vcm/types.h"
+
+namespace vcm {
+
+/// Options of compute_vcm(); the defaults live here and nowhere else.
+struct VoronoiCovarianceOptions {
+  int threads = 0;                      //!< 0 = all cores; results are identical for any count
+  ProgressCallback progress = nullptr;  //!< called from the calling thread only
+};
+
+/// Voronoi covariance measure of every point (paper §2.2, eq. 2.1), C = points, R = offset_radius:
+///   V(p) = ∫ over Vor_C(p) ∩ B(p,R) of (x − p)(x − p)ᵀ dx
+/// Exact: the cell is clipped by bisectors and certified (no sample is closer to any cell vertex
+/// than p), so it is the true cell whatever R is; the ball is integrated in closed form along
+/// radii (docs/method.md §"Exact integration"). Cost per point follows the number of faces of
+/// the cell, not the number of samples within 2R. Work is centred at p in double precision, so
+/// translating the cloud by 1e6 leaves every V(p) unchanged up to the rounding of the input.
+///
+/// @param[in] points         #P by 3, one row per point, any order, #P >= 4
+/// @param[in] offset_radius  R > 0, in the units of points (not squared)
+/// @param[in] options        threads, progress
+/// @return #P symmetric positive semi-definite 3×3 matrices, entry i for points.row(i). A point
+///         given k times (bit-identical coordinates) is one Voronoi site: each copy receives 1/k
+///         of that site's V, so sums over the cloud (the convolution) are as with one copy.
+/// @throws std::invalid_argument naming the parameter if #P < 4, R <= 0 or a coordinate is
+///         not finite
+/// \see convolve (eq. 2.2), analyze (§6, §7.2)
+[[nodiscard]] CovarianceList compute_vcm(const Points& points, double offset_radius,
+                                         const VoronoiCovarianceOptions& options = {});
+
+}  // namespace vcm

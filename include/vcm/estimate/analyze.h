@@ -1,0 +1,33 @@
+// include/vcm/estimate/analyze.h — eigen-analysis of convolved VCM matrices (§6, §7.2).
+#pragma once
+
+#include "vcm/types.h"
+
+namespace vcm {
+
+/// Per-point eigen-analysis of the convolved VCM, one row per point.
+struct Analysis {
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> eigenvalues;  //!< #P by 3: l1 ≥ l2 ≥ l3
+  Points normals;           //!< #P by 3: e1, unit (§6); sign: see analyze()
+  Points edge_directions;   //!< #P by 3: e3, unit (§7.2, the direction of a sharp edge)
+  Points middle_directions; //!< #P by 3: e2, unit
+  Eigen::VectorXd edge_scores;  //!< #P: l2/(l1+l2+l3) (§7.2 step 2c); 0 when l1+l2+l3 = 0
+};
+
+/// Options of analyze().
+struct AnalyzeOptions {
+  int threads = 0;  //!< 0 = all cores
+};
+
+/// Diagonalises every matrix (§7.2 steps 2a–2c): eigenvalues sorted l1 ≥ l2 ≥ l3, normal = e1,
+/// edge direction = e3, edge_score = l2/(l1+l2+l3).
+/// The VCM gives an unoriented normal; we orient each e1 so that e1·(p − c) ≥ 0, c the centroid
+/// of the cloud (outward on star-shaped closed clouds). e3 is oriented so that e1 × e2 = e3.
+///
+/// @param[in] points     #P by 3, used only for the sign of the normals
+/// @param[in] convolved  #P symmetric matrices (from convolve)
+/// @return the per-point Analysis
+[[nodiscard]] Analysis analyze(const Points& points, const CovarianceList& convolved,
+                               const AnalyzeOptions& options = {});
+
+}  // namespace vcm

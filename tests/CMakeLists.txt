@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test file per source file (tests/<stage>/<name>_test.cpp); tests/support/ holds the
+# independent references (brute-force VCM, analytic shapes) that the fast paths are checked against.
+file(GLOB VCM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*_test.cpp)
+file(GLOB VCM_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_executable(vcm_tests ${VCM_TEST_SOURCES} ${VCM_TEST_SUPPORT})
+target_include_directories(vcm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(vcm_tests PRIVATE vcm GTest::gtest GTest::gtest_main TBB::tbb)
+target_compile_definitions(vcm_tests PRIVATE
+  VCM_CLI_PATH="$<TARGET_FILE:vcm_cli>"
+  VCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(vcm_tests vcm_cli)
+gtest_discover_tests(vcm_tests DISCOVERY_TIMEOUT 60)
