@@ -1,0 +1,48 @@
+// include/vcm/io/write_point_cloud.h — write per-point columns (positions, estimates) to a file.
+//
+// In: column names and a #P by C matrix of values. Out: a .ply or .csv file at path (the
+// extension, any case, picks the format), written whole or not at all: the bytes go to a
+// temporary file "path.tmp-XXXXXX" in the same folder, which is renamed onto path only once it
+// is complete and closed; on any failure it is removed (conventions.md, "Files").
+//   .ply  one "vertex" element, one property per column in order: "double" for a double column,
+//         "int" (int32) for an integer column; binary_little_endian unless options.ascii, where
+//         doubles are written as the shortest text that reads back to the same bits
+//   .csv  a header row with the column names joined by ',', then one row per point; doubles as
+//         shortest round-trip text, NaN as "nan", integer columns without decimals
+#pragma once
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace vcm {
+
+/// One output column.
+struct OutputColumn {
+  std::string name;      //!< PLY property / CSV header name, e.g. "nx" (conventions.md)
+  bool integer = false;  //!< int32 in PLY, no decimals in CSV; values must be whole int32s
+};
+
+/// Options of write_point_cloud().
+struct WriteOptions {
+  bool ascii = false;  //!< PLY only: "format ascii 1.0" instead of binary_little_endian
+};
+
+/// Writes one row per point, columns in the given order.
+///
+/// @param[in] path     output file; extension .ply or .csv (any case)
+/// @param[in] columns  C column descriptions; names non-empty, unique, without blanks or commas
+/// @param[in] values   #P by C; integer columns must hold whole numbers in the int32 range
+/// @param[in] options  PLY encoding
+/// @throws vcm::OutputError "path: cannot write (reason)" when the folder is missing or not
+///         writable, the disk is full, ...; or naming the path and the accepted extensions for
+///         any other extension. No file at path is created or changed then, and no temporary
+///         file is left.
+/// @throws std::invalid_argument when values has not C columns, a name is invalid, or an
+///         integer column holds a value that is not a whole int32 (NaN included)
+void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
+                       const Eigen::Ref<const Eigen::MatrixXd>& values,
+                       const WriteOptions& options = {});
+
+}  // namespace vcm

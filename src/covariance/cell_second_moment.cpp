@@ -1,0 +1,204 @@
+// src/covariance/cell_second_moment.cpp — exact integration of a convex cell ∩ ball, face by face.
+// The derivation is in the header and in docs/method.md ("Exact integration").
+#include "vcm/covariance/cell_second_moment.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace vcm {
+namespace {
+
+struct GaussRule {
+  std::vector<double> nodes;    // on [0, 1]
+  std::vector<double> weights;  // sum to 1
+};
+
+// Gauss–Legendre nodes by Newton iteration on P_n (Golub–Welsch is overkill for n ≤ 32).
+GaussRule make_gauss_rule(int count) {
+  GaussRule rule;
+  rule.nodes.resize(count);
+  rule.weights.resize(count);
+  for (int i = 0; i < count; ++i) {
+    double x = std::cos(M_PI * (i + 0.75) / (count + 0.5));
+    double derivative = 0.0;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double p0 = 1.0, p1 = x;
+      for (int k = 2; k <= count; ++k) {
+        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      derivative = count * (x * p1 - p0) / (x * x - 1.0);
+      const double step = p1 / derivative;
+      x -= step;
+      if (std::abs(step) < 1e-16) break;
+    }
+    rule.nodes[i] = 0.5 * (1.0 - x);
+    rule.weights[i] = 1.0 / ((1.0 - x * x) * derivative * derivative);  // (2/…)/2 on [0,1]
+  }
+  return rule;
+}
+
+const GaussRule& gauss_rule(int count) {
+  static const std::array<GaussRule, 33> rules = [] {
+    std::array<GaussRule, 33> all;
+    for (int n = 1; n <= 32; ++n) all[n] = make_gauss_rule(n);
+    return all;
+  }();
+  if (count < 1 || count > 32) throw std::invalid_argument("gauss_nodes must be in 1..32");
+  return rules[count];
+}
+
+// Accumulates one face's ∮ W dθ as  S_nn nnᵀ + (n S_neᵀ + S_ne nᵀ) + S_ee  (W's three parts).
+struct FaceSums {
+  double nn = 0.0;
+  Eigen::Vector3d ne = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d ee = Eigen::Matrix3d::Zero();
+};
+
+// Constants of one face: plane n·x = h, disc radius a = √(R² − h²) (0 when the plane misses the
+// ball), and W evaluated at s = a (the terms subtracted beyond the sphere).
+struct FaceConstants {
+  double h, radius, disc_radius;
+  double cos_at_disc, sin_at_disc;  // c and σ at s = a
+  double inside_nn, inside_ne, inside_ee;  // W_in(a) coefficients
+  double sphere_scale;                     // R⁵/15
+};
+
+FaceConstants face_constants(double h, double radius) {
+  FaceConstants k{};
+  k.h = h;
+  k.radius = radius;
+  k.sphere_scale = std::pow(radius, 5) / 15.0;
+  if (h < radius) {
+    const double a = std::sqrt((radius - h) * (radius + h));
+    k.disc_radius = a;
+    k.cos_at_disc = h / radius;
+    k.sin_at_disc = a / radius;
+    k.inside_nn = h * h * h * a * a / 10.0;
+    k.inside_ne = h * h * a * a * a / 15.0;
+    k.inside_ee = h * a * a * a * a / 20.0;
+  } else {
+    k.disc_radius = 0.0;  // the whole face lies outside the ball: W(0) = 0
+    k.cos_at_disc = 1.0;
+    k.sin_at_disc = 0.0;
+  }
+  return k;
+}
+
+// Edge piece inside the ball: W_in κ/s² = (hκ/5)[h²/2 nnᵀ + h/3 (n yᵀ + y nᵀ) + ¼ y yᵀ], y linear
+// in t, so the integral is exact from the midpoint and the length.
+void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
+                      double kappa, double t0, double t1, FaceSums& sums) {
+  const double length = t1 - t0;
+  const Eigen::Vector3d y_mid = y0 + 0.5 * (t0 + t1) * d;
+  const double scale = k.h * kappa / 5.0 * length;
+  sums.nn += scale * k.h * k.h / 2.0;
+  sums.ne += (scale * k.h / 3.0) * y_mid;
+  sums.ee += (scale / 4.0) * (y_mid * y_mid.transpose() + (length * length / 12.0) * d * d.transpose());
+}
+
+// Edge piece outside the ball (s ≥ a): W(s) − W(a) scaled by R⁵/5, plus W_in(a), times κ/s².
+void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
+                       double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
+  const double length = t1 - t0;
+  const double ca = k.cos_at_disc, sa = k.sin_at_disc;
+  const double h2 = k.h * k.h;
+  for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
+    const Eigen::Vector3d y = y0 + (t0 + rule.nodes[i] * length) * d;
+    const double s2 = y.squaredNorm();
+    const double s = std::sqrt(s2);
+    const double inv_root_u = 1.0 / std::sqrt(h2 + s2);
+    const double c = k.h * inv_root_u;
+    const double sigma = s * inv_root_u;
+    const double c3 = c * c * c, ca3 = ca * ca * ca;
+    const double alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
+    const double alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa * sa * sa) + k.inside_ne;
+    const double alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
+    const double w = rule.weights[i] * length * kappa / s2;
+    const Eigen::Vector3d e = y / s;
+    sums.nn += w * alpha_nn;
+    sums.ne += (w * alpha_ne) * e;
+    sums.ee += (w * alpha_ee) * (e * e.transpose());
+  }
+}
+
+// Splits an outside piece into panels graded away from t_near, the point of the piece closest to
+// the foot: each panel is as long as its distance to the foot (≥ the distance to the integrand's
+// complex singularities), so Gauss–Legendre converges geometrically on every panel.
+void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
+                       double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
+  const double d_norm = d.norm();
+  const double t_closest = std::clamp(-y0.dot(d) / d.squaredNorm(), t0, t1);
+  const auto march = [&](double from, double to) {
+    const double direction = to > from ? 1.0 : -1.0;
+    double start = from;
+    while ((to - start) * direction > 0.0) {
+      const double s_start = (y0 + start * d).norm();
+      const double step = std::max(s_start, 1e-3 * k.radius) / d_norm;
+      const double end = (to - start) * direction <= 1.5 * step ? to : start + direction * step;
+      add_outside_panel(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
+      start = end;
+    }
+  };
+  march(t_closest, t1);
+  march(t_closest, t0);
+}
+
+void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen::Vector3d& from,
+              const Eigen::Vector3d& to, const GaussRule& rule, FaceSums& sums) {
+  const double kappa = normal.dot(from.cross(to));  // dθ/dt · s²
+  if (kappa == 0.0) return;                          // edge line through the foot point
+  const Eigen::Vector3d y0 = from - k.h * normal;
+  const Eigen::Vector3d d = to - from;
+  // Where the edge crosses the circle s = a: |y0 + t d|² = a².
+  std::array<double, 4> breaks{0.0, 1.0, 1.0, 1.0};
+  int break_count = 1;
+  if (k.disc_radius > 0.0) {
+    const double qa = d.squaredNorm(), qb = y0.dot(d), qc = y0.squaredNorm() - k.disc_radius * k.disc_radius;
+    const double discriminant = qb * qb - qa * qc;
+    if (discriminant > 0.0) {
+      const double root = std::sqrt(discriminant);
+      // Numerically stable pair of roots.
+      const double q = -(qb + std::copysign(root, qb));
+      double r1 = q / qa, r2 = q != 0.0 ? qc / q : r1;
+      if (r1 > r2) std::swap(r1, r2);
+      if (r1 > 0.0 && r1 < 1.0) breaks[break_count++] = r1;
+      if (r2 > 0.0 && r2 < 1.0) breaks[break_count++] = r2;
+    }
+  }
+  breaks[break_count++] = 1.0;
+  for (int i = 0; i + 1 < break_count; ++i) {
+    const double t0 = breaks[i], t1 = breaks[i + 1];
+    if (t1 <= t0) continue;
+    const Eigen::Vector3d y_mid = y0 + 0.5 * (t0 + t1) * d;
+    if (k.disc_radius > 0.0 && y_mid.squaredNorm() <= k.disc_radius * k.disc_radius)
+      add_inside_piece(k, y0, d, kappa, t0, t1, sums);
+    else
+      add_outside_piece(k, y0, d, kappa, t0, t1, rule, sums);
+  }
+}
+
+}  // namespace
+
+Covariance cell_second_moment(const ConvexCell& cell, double radius, const CellMomentOptions& options) {
+  const GaussRule& rule = gauss_rule(options.gauss_nodes);
+  Covariance total = Covariance::Zero();
+  for (const CellFace& face : cell.faces()) {
+    if (face.offset <= 0.0) continue;  // the site lies on this face: its cone has no volume
+    const FaceConstants constants = face_constants(face.offset, radius);
+    FaceSums sums;
+    const std::size_t count = face.polygon.size();
+    for (std::size_t i = 0; i < count; ++i)
+      add_edge(constants, face.normal, face.polygon[i], face.polygon[(i + 1) % count], rule, sums);
+    const Eigen::Vector3d& n = face.normal;
+    total += sums.nn * (n * n.transpose()) + n * sums.ne.transpose() + sums.ne * n.transpose() + sums.ee;
+  }
+  return 0.5 * (total + total.transpose());
+}
+
+}  // namespace vcm

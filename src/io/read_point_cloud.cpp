@@ -1,0 +1,275 @@
+// src/io/read_point_cloud.cpp — format dispatch, and the text formats XYZ, CSV and OFF.
+//
+// Every reader gets the whole file in one buffer and parses numbers with std::from_chars; the
+// PLY reader lives in ply_reader.cpp. Rows are collected into a growing vector, so a count in a
+// header (OFF) is never trusted for an allocation beyond what the file's size can hold.
+#include "vcm/io/read_point_cloud.h"
+
+#include "io/ply_reader.h"
+#include "io/read_support.h"
+#include "vcm/errors.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <filesystem>
+#include <system_error>
+
+namespace vcm {
+namespace {
+
+using detail::check_coordinate;
+using detail::LineReader;
+using detail::next_token;
+using detail::ParsedTable;
+using detail::parse_double;
+using detail::quote_token;
+using detail::throw_input_error;
+using detail::trim_blanks;
+
+constexpr const char* accepted_extensions = ".ply, .xyz, .txt, .csv, .off";
+
+std::string lower_case(std::string_view text) {
+  std::string lowered(text);
+  for (char& c : lowered) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lowered;
+}
+
+/// .xyz / .txt: "x y z" or "x y z nx ny nz" on every data line.
+ParsedTable read_xyz(const std::string& file, std::string_view text) {
+  ParsedTable table;
+  LineReader lines(text);
+  std::string_view line;
+  std::size_t column_count = 0;  // set by the first data line
+  std::size_t first_data_line = 0;
+  std::array<double, 6> row{};
+  while (lines.next(line)) {
+    std::string_view rest = line;
+    std::string_view token;
+    std::size_t count = 0;
+    while (next_token(rest, token)) {
+      if (count == 0 && token.front() == '#') break;  // a comment line
+      if (count < row.size() && !parse_double(token, row[count])) {
+        throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(token));
+      }
+      ++count;
+    }
+    if (count == 0) continue;
+    if (count != 3 && count != 6) {
+      throw_input_error(file, lines.line_number(),
+                        "expected 3 or 6 numbers, got " + std::to_string(count));
+    }
+    if (column_count == 0) {
+      column_count = count;
+      first_data_line = lines.line_number();
+    } else if (count != column_count) {
+      throw_input_error(file, lines.line_number(),
+                        "expected " + std::to_string(column_count) + " numbers as on line " +
+                            std::to_string(first_data_line) + ", got " + std::to_string(count));
+    }
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      check_coordinate(file, lines.line_number(), "", row[axis]);
+    }
+    table.values.insert(table.values.end(), row.begin(), row.begin() + count);
+  }
+  table.column_names = {"x", "y", "z"};
+  if (column_count == 6) table.column_names.insert(table.column_names.end(), {"nx", "ny", "nz"});
+  return table;
+}
+
+/// Splits a CSV line at commas, each field without surrounding blanks.
+void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
+  for (;;) {
+    const std::size_t comma = line.find(',');
+    fields.push_back(trim_blanks(line.substr(0, comma)));
+    if (comma == std::string_view::npos) return;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+/// .csv: a header row naming the columns, then one row of numbers per point.
+ParsedTable read_csv(const std::string& file, std::string_view text) {
+  constexpr std::string_view byte_order_mark = "\xEF\xBB\xBF";
+  if (text.substr(0, byte_order_mark.size()) == byte_order_mark) {
+    text.remove_prefix(byte_order_mark.size());
+  }
+  ParsedTable table;
+  LineReader lines(text);
+  std::string_view line;
+  std::vector<std::string_view> fields;
+  while (lines.next(line) && trim_blanks(line).empty()) {
+  }
+  if (trim_blanks(line).empty()) throw_input_error(file, 0, "no points");
+  const std::size_t header_line = lines.line_number();
+
+  split_fields(line, fields);
+  std::array<bool, 3> found{false, false, false};
+  constexpr std::array<std::string_view, 3> axis_names{"x", "y", "z"};
+  for (std::string_view name : fields) {
+    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
+      name = name.substr(1, name.size() - 2);
+    }
+    if (name.empty()) throw_input_error(file, header_line, "empty column name in the header");
+    if (std::find(table.column_names.begin(), table.column_names.end(), name) !=
+        table.column_names.end()) {
+      throw_input_error(file, header_line, "duplicate column " + quote_token(name));
+    }
+    const std::string lowered = lower_case(name);
+    const auto axis = std::find(axis_names.begin(), axis_names.end(), lowered);
+    if (axis != axis_names.end()) {
+      const auto index = static_cast<std::size_t>(axis - axis_names.begin());
+      if (found[index]) throw_input_error(file, header_line, "duplicate column " + quote_token(name));
+      found[index] = true;
+      table.xyz_columns[index] = table.column_names.size();
+      table.column_names.push_back(lowered);
+    } else {
+      table.column_names.emplace_back(name);
+    }
+  }
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    if (!found[axis]) {
+      throw_input_error(file, header_line,
+                        "header has no " + quote_token(axis_names[axis]) +
+                            " column (the first line must name the columns, e.g. x,y,z)");
+    }
+  }
+
+  const std::size_t column_count = table.column_names.size();
+  while (lines.next(line)) {
+    if (trim_blanks(line).empty()) continue;
+    split_fields(line, fields);
+    if (fields.size() != column_count) {
+      throw_input_error(file, lines.line_number(),
+                        "expected " + std::to_string(column_count) + " fields, got " +
+                            std::to_string(fields.size()));
+    }
+    for (std::size_t column = 0; column < column_count; ++column) {
+      double value = 0.0;
+      if (fields[column].empty()) {
+        throw_input_error(file, lines.line_number(),
+                          "empty field in column " + quote_token(table.column_names[column]));
+      }
+      if (!parse_double(fields[column], value)) {
+        throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(fields[column]));
+      }
+      table.values.push_back(value);
+    }
+    const double* row = table.values.data() + table.values.size() - column_count;
+    for (const std::size_t column : table.xyz_columns) {
+      check_coordinate(file, lines.line_number(), "", row[column]);
+    }
+  }
+  return table;
+}
+
+/// The next line of an OFF file with text in it, its '#' comment removed.
+bool next_off_line(LineReader& lines, std::string_view& line) {
+  while (lines.next(line)) {
+    line = trim_blanks(line.substr(0, line.find('#')));
+    if (!line.empty()) return true;
+  }
+  return false;
+}
+
+/// Whether keyword is an OFF header that vcm reads: [ST][C][N]OFF. Sets has_normals for N.
+bool is_off_keyword(std::string_view keyword, bool& has_normals) {
+  if (keyword.substr(0, 2) == "ST") keyword.remove_prefix(2);
+  if (keyword.substr(0, 1) == "C") keyword.remove_prefix(1);
+  has_normals = keyword.substr(0, 1) == "N";
+  if (has_normals) keyword.remove_prefix(1);
+  return keyword == "OFF";
+}
+
+/// .off: "OFF", "V F E", then V vertex lines "x y z ..."; faces are not read.
+ParsedTable read_off(const std::string& file, std::string_view text) {
+  LineReader lines(text);
+  std::string_view line;
+  std::string_view keyword;
+  if (!next_off_line(lines, line)) throw_input_error(file, 0, "no points");
+  std::string_view rest = line;
+  bool has_normals = false;
+  if (!next_token(rest, keyword) || !is_off_keyword(keyword, has_normals)) {
+    throw_input_error(file, lines.line_number(), "expected an 'OFF' header, got " + quote_token(line));
+  }
+
+  // The counts follow on the same line or on the next one.
+  std::string_view count_token;
+  if (!next_token(rest, count_token)) {
+    if (!next_off_line(lines, line)) throw_input_error(file, 0, "no counts line after 'OFF'");
+    rest = line;
+    (void)next_token(rest, count_token);
+  }
+  std::uint64_t vertex_count = 0;
+  const auto [end, error] =
+      std::from_chars(count_token.data(), count_token.data() + count_token.size(), vertex_count);
+  if (error != std::errc() || end != count_token.data() + count_token.size()) {
+    throw_input_error(file, lines.line_number(), "invalid vertex count " + quote_token(count_token));
+  }
+
+  ParsedTable table;
+  const std::size_t needed = has_normals ? 6 : 3;
+  table.column_names = {"x", "y", "z"};
+  if (has_normals) table.column_names.insert(table.column_names.end(), {"nx", "ny", "nz"});
+  // Each vertex line takes at least two bytes per number: a bound on what the file can hold.
+  const std::uint64_t fitting = (text.size() - lines.offset()) / (2 * needed) + 1;
+  table.values.reserve(std::min(vertex_count, fitting) * needed);
+  std::array<double, 6> row{};
+  for (std::uint64_t vertex = 0; vertex < vertex_count; ++vertex) {
+    if (!next_off_line(lines, line)) {
+      throw_input_error(file, 0,
+                        "expected " + std::to_string(vertex_count) + " vertices, file ends after " +
+                            std::to_string(vertex));
+    }
+    rest = line;
+    std::string_view token;
+    std::size_t count = 0;
+    while (count < needed && next_token(rest, token)) {
+      if (!parse_double(token, row[count])) {
+        throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(token));
+      }
+      ++count;
+    }
+    if (count < needed) {
+      throw_input_error(file, lines.line_number(),
+                        "expected " + std::to_string(needed) + " numbers per vertex, got " +
+                            std::to_string(count));
+    }
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      check_coordinate(file, lines.line_number(), "", row[axis]);
+    }
+    table.values.insert(table.values.end(), row.begin(), row.begin() + needed);
+  }
+  return table;
+}
+
+}  // namespace
+
+PointCloud read_point_cloud(const std::string& path) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) throw InputError(path + ": is a directory");
+
+  const std::string extension = lower_case(std::filesystem::path(path).extension().string());
+  using Reader = ParsedTable (*)(const std::string&, std::string_view);
+  Reader reader = nullptr;
+  if (extension == ".ply") {
+    reader = detail::read_ply;
+  } else if (extension == ".xyz" || extension == ".txt") {
+    reader = read_xyz;
+  } else if (extension == ".csv") {
+    reader = read_csv;
+  } else if (extension == ".off") {
+    reader = read_off;
+  } else if (extension.empty()) {
+    throw InputError(path + ": no file extension to tell the format (accepted: " +
+                     accepted_extensions + ")");
+  } else {
+    throw InputError(path + ": unknown file extension " + quote_token(extension) + " (accepted: " +
+                     accepted_extensions + ")");
+  }
+  const std::string bytes = detail::load_file(path);
+  return detail::make_point_cloud(path, reader(path, bytes));
+}
+
+}  // namespace vcm

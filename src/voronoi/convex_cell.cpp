@@ -1,0 +1,146 @@
+// src/voronoi/convex_cell.cpp — face-by-face clipping of a convex polytope.
+//
+// Why faces and not a vertex graph: cells of regular samplings (grids, co-spherical points) have
+// vertices where more than three planes meet. Clipping each face polygon on its own
+// (Sutherland–Hodgman) with one tolerance for "on the plane" handles those without topology
+// repair; the new face is the convex polygon of the cut points, ordered by angle. Cells have a
+// few dozen vertices, so the linear scans are cheaper than maintaining adjacency.
+#include "vcm/voronoi/convex_cell.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace vcm {
+namespace {
+
+void append_unless_duplicate(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& point,
+                             double tolerance) {
+  for (const Eigen::Vector3d& existing : points) {
+    if ((existing - point).cwiseAbs().maxCoeff() <= tolerance) return;
+  }
+  points.push_back(point);
+}
+
+// Orders the cut points counter-clockwise about `normal` (they are in convex position).
+void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& point : points) centroid += point;
+  centroid /= static_cast<double>(points.size());
+  const Eigen::Vector3d axis_u = (points.front() - centroid).normalized();
+  const Eigen::Vector3d axis_v = normal.cross(axis_u);
+  std::vector<std::pair<double, Eigen::Vector3d>> by_angle;
+  by_angle.reserve(points.size());
+  for (const Eigen::Vector3d& point : points) {
+    const Eigen::Vector3d offset = point - centroid;
+    by_angle.emplace_back(std::atan2(offset.dot(axis_v), offset.dot(axis_u)), point);
+  }
+  std::sort(by_angle.begin(), by_angle.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t i = 0; i < points.size(); ++i) points[i] = by_angle[i].second;
+}
+
+}  // namespace
+
+void ConvexCell::reset_to_cube(double half_side) {
+  faces_.clear();
+  const double s = half_side;
+  // Each face listed counter-clockwise seen from outside.
+  const auto add = [&](const Eigen::Vector3d& normal, std::initializer_list<Eigen::Vector3d> loop) {
+    faces_.push_back(CellFace{normal, s, std::vector<Eigen::Vector3d>(loop)});
+  };
+  using V = Eigen::Vector3d;
+  add(V(1, 0, 0), {V(s, -s, -s), V(s, s, -s), V(s, s, s), V(s, -s, s)});
+  add(V(-1, 0, 0), {V(-s, -s, -s), V(-s, -s, s), V(-s, s, s), V(-s, s, -s)});
+  add(V(0, 1, 0), {V(-s, s, -s), V(-s, s, s), V(s, s, s), V(s, s, -s)});
+  add(V(0, -1, 0), {V(-s, -s, -s), V(s, -s, -s), V(s, -s, s), V(-s, -s, s)});
+  add(V(0, 0, 1), {V(-s, -s, s), V(s, -s, s), V(s, s, s), V(-s, s, s)});
+  add(V(0, 0, -1), {V(-s, -s, -s), V(-s, s, -s), V(s, s, -s), V(s, -s, -s)});
+}
+
+bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double tolerance) {
+  const double length = normal.norm();
+  const Eigen::Vector3d unit_normal = normal / length;
+  const double unit_offset = offset / length;
+  const auto signed_distance = [&](const Eigen::Vector3d& x) {
+    return unit_normal.dot(x) - unit_offset;
+  };
+
+  bool any_outside = false;
+  for (const CellFace& face : faces_) {
+    for (const Eigen::Vector3d& vertex : face.polygon) {
+      if (signed_distance(vertex) > tolerance) {
+        any_outside = true;
+        break;
+      }
+    }
+    if (any_outside) break;
+  }
+  if (!any_outside) return false;
+
+  cut_points_.clear();
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    std::vector<Eigen::Vector3d>& polygon = faces_[f].polygon;
+    clipped_.clear();
+    const std::size_t count = polygon.size();
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3d& a = polygon[i];
+      const Eigen::Vector3d& b = polygon[(i + 1) % count];
+      const double da = signed_distance(a);
+      const double db = signed_distance(b);
+      const bool a_inside = da <= tolerance;
+      const bool b_inside = db <= tolerance;
+      if (a_inside) {
+        clipped_.push_back(a);
+        if (da >= -tolerance) append_unless_duplicate(cut_points_, a, tolerance);
+      }
+      if (a_inside != b_inside) {
+        // One end is beyond the tolerance band and the other is not, so da ≠ db.
+        const Eigen::Vector3d crossing = a + (da / (da - db)) * (b - a);
+        clipped_.push_back(crossing);  // near-duplicates of a or b are removed below
+        append_unless_duplicate(cut_points_, crossing, tolerance);
+      }
+    }
+    // Drop consecutive duplicates created by near-vertex crossings.
+    std::vector<Eigen::Vector3d> cleaned;
+    cleaned.reserve(clipped_.size());
+    for (const Eigen::Vector3d& point : clipped_) {
+      if (cleaned.empty() || (cleaned.back() - point).cwiseAbs().maxCoeff() > tolerance)
+        cleaned.push_back(point);
+    }
+    while (cleaned.size() > 1 &&
+           (cleaned.back() - cleaned.front()).cwiseAbs().maxCoeff() <= tolerance)
+      cleaned.pop_back();
+    if (cleaned.size() >= 3) {
+      if (kept != f) faces_[kept] = std::move(faces_[f]);
+      faces_[kept].polygon = std::move(cleaned);
+      ++kept;
+    }
+  }
+  faces_.resize(kept);
+
+  if (cut_points_.size() >= 3) {
+    sort_counter_clockwise(cut_points_, unit_normal);
+    faces_.push_back(CellFace{unit_normal, unit_offset, cut_points_});
+  }
+  return true;
+}
+
+void ConvexCell::collect_vertices(std::vector<Eigen::Vector3d>& vertices, double tolerance) const {
+  vertices.clear();
+  for (const CellFace& face : faces_) {
+    for (const Eigen::Vector3d& vertex : face.polygon) append_unless_duplicate(vertices, vertex, tolerance);
+  }
+}
+
+double ConvexCell::max_vertex_norm() const {
+  double largest = 0.0;
+  for (const CellFace& face : faces_) {
+    for (const Eigen::Vector3d& vertex : face.polygon) largest = std::max(largest, vertex.norm());
+  }
+  return largest;
+}
+
+}  // namespace vcm

@@ -1,0 +1,23 @@
+// tests/support/shapes.h — seeded analytic test clouds.
+#pragma once
+
+#include "vcm/types.h"
+
+#include <random>
+
+namespace vcm::testing {
+
+/// `count` points uniform on the sphere of radius `radius` centred at `center`.
+Points sphere_points(int count, double radius, unsigned seed, const Eigen::Vector3d& center = Eigen::Vector3d::Zero());
+
+/// `count` points uniform in the cube [−half, half]³.
+Points cube_volume_points(int count, double half, unsigned seed);
+
+/// `count` points uniform on the surface of the cube [−half, half]³.
+Points cube_surface_points(int count, double half, unsigned seed);
+
+/// A square grid of (side × side) points of spacing `spacing` in the plane z = 0, centred at 0
+/// (side odd, so the origin is a grid point).
+Points planar_grid(int side, double spacing);
+
+}  // namespace vcm::testing
