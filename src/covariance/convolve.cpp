@@ -1,0 +1,45 @@
+// src/covariance/convolve.cpp — eq. 2.2 and the §4.2 kernels at every input point.
+#include "vcm/covariance/convolve.h"
+
+#include "common/parallel.h"
+#include "common/validate.h"
+#include "spatial/matrix_sum_tree.h"
+#include "vcm/spatial/kd_tree.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace vcm {
+
+CovarianceList convolve(const Points& points, const CovarianceList& vcm, double convolution_radius,
+                        const ConvolveOptions& options) {
+  if (static_cast<std::size_t>(points.rows()) != vcm.size())
+    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " +
+                                std::to_string(points.rows()) + " points");
+  detail::validate_points(points, 1);
+  CovarianceList result(vcm.size());
+  if (options.kernel == Kernel::Knn) {
+    if (options.neighbor_count < 1)
+      throw std::invalid_argument("neighbor_count (k) must be >= 1, got " + std::to_string(options.neighbor_count));
+    const KdTree tree(points);
+    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+      thread_local std::vector<Neighbor> neighbors;
+      tree.nearest(points.row(static_cast<Eigen::Index>(i)).transpose(), options.neighbor_count, neighbors);
+      Covariance sum = Covariance::Zero();
+      for (const Neighbor& neighbor : neighbors) sum += vcm[static_cast<std::size_t>(neighbor.index)];
+      result[i] = sum;
+    });
+    return result;
+  }
+  detail::validate_positive(convolution_radius, "convolution_radius");
+  const detail::MatrixSumTree tree(points, vcm);
+  const bool ball = options.kernel == Kernel::Ball;
+  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+    const Eigen::Vector3d x = points.row(static_cast<Eigen::Index>(i)).transpose();
+    // eq. 2.2: V∗χ_r(x) = Σ_{p ∈ C ∩ B(x,r)} V(p); §4.2: the hat weighs each term by 1 − |x−p|/r.
+    result[i] = ball ? tree.ball_sum(x, convolution_radius) : tree.hat_sum(x, convolution_radius);
+  });
+  return result;
+}
+
+}  // namespace vcm
