@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs vcm's build and test dependencies from Debian 12 packages (as root, or through sudo).
+set -euo pipefail
+packages=(build-essential cmake pkg-config libeigen3-dev libnanoflann-dev libtbb-dev libcgal-dev
+          libgmp-dev libmpfr-dev libcli11-dev libgtest-dev libbenchmark-dev hyperfine time)
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "[setup] all Debian packages present"
+  exit 0
+fi
+run_as_root=()
+[ "$(id -u)" -eq 0 ] || run_as_root=(sudo)
+echo "[setup] installing: ${missing[*]}"
+"${run_as_root[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${run_as_root[@]}" apt-get install -y -qq "${missing[@]}" >/dev/null

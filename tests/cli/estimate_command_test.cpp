@@ -1,0 +1,161 @@
+// tests/cli/estimate_command_test.cpp — the `vcm estimate` contract (conventions.md): fields,
+// exit codes, one-line messages naming the file/line/parameter, and never a partial output.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunResult {
+  int exit_code;
+  std::string output;  // stdout and stderr together
+};
+
+RunResult run_vcm(const std::string& arguments) {
+  const std::string command = std::string(VCM_CLI_PATH) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), output};
+}
+
+class EstimateCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    folder_ = fs::temp_directory_path() / ("vcm_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(folder_);
+  }
+  void TearDown() override { fs::remove_all(folder_); }
+
+  std::string write_file(const std::string& name, const std::string& content) {
+    const fs::path path = folder_ / name;
+    std::ofstream(path, std::ios::binary) << content;
+    return path.string();
+  }
+  std::string sphere_xyz(int count) {
+    std::mt19937 generator(3);
+    std::normal_distribution<double> normal;
+    std::ostringstream text;
+    text.precision(17);
+    for (int i = 0; i < count; ++i) {
+      double x = normal(generator), y = normal(generator), z = normal(generator);
+      const double n = std::sqrt(x * x + y * y + z * z);
+      text << x / n << ' ' << y / n << ' ' << z / n << '\n';
+    }
+    return write_file("sphere.xyz", text.str());
+  }
+  bool folder_has_only(const std::vector<std::string>& names) {
+    std::size_t count = 0;
+    for (const auto& entry : fs::directory_iterator(folder_)) {
+      ++count;
+      if (std::find(names.begin(), names.end(), entry.path().filename().string()) == names.end()) return false;
+    }
+    return count == names.size();
+  }
+  fs::path folder_;
+};
+
+TEST_F(EstimateCommand, WritesTheContractFieldsInInputOrder) {
+  const std::string input = sphere_xyz(2000);
+  const std::string output = (folder_ / "out.csv").string();
+  const RunResult result = run_vcm("estimate " + input + " -o " + output + " --raw-vcm -r 0.15 -R 0.5");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::ifstream file(output);
+  std::string header;
+  std::getline(file, header);
+  EXPECT_EQ(header, "x,y,z,nx,ny,nz,l1,l2,l3,edge_score,vxx,vxy,vxz,vyy,vyz,vzz");
+  std::ifstream original(input);
+  int rows = 0;
+  std::string line;
+  while (std::getline(file, line)) {
+    double x, y, z, nx, ny, nz;
+    char comma;
+    std::istringstream row(line);
+    row >> x >> comma >> y >> comma >> z >> comma >> nx >> comma >> ny >> comma >> nz;
+    double ox, oy, oz;
+    original >> ox >> oy >> oz;
+    ASSERT_EQ(x, ox);  // input order, positions as read
+    ASSERT_EQ(z, oz);
+    EXPECT_GT(nx * x + ny * y + nz * z, 0.99);  // outward unit normal on the sphere
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2000);
+  EXPECT_TRUE(folder_has_only({"sphere.xyz", "out.csv"}));
+}
+
+TEST_F(EstimateCommand, PrintsDerivedRadii) {
+  const RunResult result = run_vcm("estimate " + sphere_xyz(500) + " -o " + (folder_ / "out.ply").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("convolution radius r = "), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("offset radius R = "), std::string::npos) << result.output;
+}
+
+struct BadCase {
+  const char* name;
+  const char* file_name;
+  const char* content;
+  const char* arguments;  // after "estimate INPUT -o OUT"
+  int exit_code;
+  const char* message;    // must appear in the output
+};
+
+TEST_F(EstimateCommand, BadInputGivesMessageExitCodeAndNoOutput) {
+  const BadCase cases[] = {
+      {"missing file", nullptr, nullptr, "", 2, "cannot open"},
+      {"wrong PLY header", "bad.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nend_header\n1\n2\n3\n4\n", "", 2, "bad.ply"},
+      {"truncated body", "short.xyz", "0 0 0\n1 0 0\n0 1", "", 2, "short.xyz:3"},
+      {"non-numeric token", "word.xyz", "0 0 0\n1 0 0\n0 abc 0\n0 0 1\n", "", 2, "word.xyz:3"},
+      {"NaN coordinate", "nan.xyz", "0 0 0\n1 0 0\n0 nan 0\n0 0 1\n", "", 2, "nan.xyz:3"},
+      {"Inf coordinate", "inf.xyz", "0 0 0\n1 0 0\n0 1 0\ninf 0 1\n", "", 2, "inf.xyz:4"},
+      {"three points", "three.xyz", "0 0 0\n1 0 0\n0 1 0\n", "", 2, "three.xyz"},
+      {"zero offset radius", "ok.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n", "--offset-radius 0", 1, "--offset-radius"},
+      {"negative convolution radius", "ok.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n", "--convolution-radius -2", 1, "--convolution-radius"},
+      {"unknown kernel", "ok.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n", "--kernel gauss", 1, "--kernel"},
+  };
+  for (const BadCase& bad : cases) {
+    SCOPED_TRACE(bad.name);
+    const std::string input = bad.file_name ? write_file(bad.file_name, bad.content) : (folder_ / "absent.xyz").string();
+    const std::string output = (folder_ / "out.ply").string();
+    const RunResult result = run_vcm("estimate " + input + " -o " + output + " " + bad.arguments);
+    EXPECT_EQ(result.exit_code, bad.exit_code) << result.output;
+    EXPECT_NE(result.output.find(bad.message), std::string::npos) << result.output;
+    EXPECT_FALSE(fs::exists(output));
+    for (const auto& entry : fs::directory_iterator(folder_))
+      EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+    if (bad.file_name) fs::remove(input);
+  }
+}
+
+TEST_F(EstimateCommand, UnwritableOutputExitsThree) {
+  const std::string input = sphere_xyz(100);
+  const RunResult result = run_vcm("estimate " + input + " -o " + (folder_ / "no" / "such" / "out.ply").string());
+  EXPECT_EQ(result.exit_code, 3) << result.output;
+  EXPECT_NE(result.output.find("cannot write"), std::string::npos) << result.output;
+}
+
+TEST_F(EstimateCommand, UsageErrorsExitOne) {
+  EXPECT_EQ(run_vcm("").exit_code, 1);
+  EXPECT_EQ(run_vcm("estimate").exit_code, 1);
+  EXPECT_EQ(run_vcm("estimate a.xyz -o out.txt").exit_code, 1);  // output must be .ply or .csv
+  const RunResult help = run_vcm("estimate --help");
+  EXPECT_EQ(help.exit_code, 0);
+  for (const char* option : {"--offset-radius", "--convolution-radius", "--kernel", "--k", "--threads", "--raw-vcm", "--ascii"})
+    EXPECT_NE(help.output.find(option), std::string::npos) << option;
+}
+
+}  // namespace
