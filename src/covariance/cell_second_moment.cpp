@@ -44,12 +44,11 @@ GaussRule make_gauss_rule(int count) {
 }
 
 const GaussRule& gauss_rule(int count) {
-  static const std::array<GaussRule, 33> rules = [] {
-    std::array<GaussRule, 33> all;
-    for (int n = 1; n <= 32; ++n) all[n] = make_gauss_rule(n);
+  static const std::array<GaussRule, 9> rules = [] {
+    std::array<GaussRule, 9> all;
+    for (int n = 1; n <= 8; ++n) all[n] = make_gauss_rule(n);
     return all;
   }();
-  if (count < 1 || count > 32) throw std::invalid_argument("gauss_nodes must be in 1..32");
   return rules[count];
 }
 
@@ -127,21 +126,31 @@ void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const 
   }
 }
 
+// Gauss–Legendre nodes for a panel of length `length` whose nearest complex singularity is at
+// least `distance` away: the error decays like ρ^(−2n) with ρ the Bernstein ellipse parameter of
+// x0 = 1 + 2·distance/length; these choices keep it below ~1e-12 of the panel's value.
+int nodes_for(double length, double distance) {
+  const double ratio = length / distance;
+  return ratio <= 0.1 ? 4 : ratio <= 0.35 ? 6 : 8;
+}
+
 // Splits an outside piece into panels graded away from t_near, the point of the piece closest to
-// the foot: each panel is as long as its distance to the foot (≥ the distance to the integrand's
-// complex singularities), so Gauss–Legendre converges geometrically on every panel.
+// the foot: each panel is at most as long as its distance to the foot (≥ the distance to the
+// integrand's complex singularities), so Gauss–Legendre converges geometrically on every panel.
 void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
-                       double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
+                       double kappa, double t0, double t1, FaceSums& sums) {
   const double d_norm = d.norm();
   const double t_closest = std::clamp(-y0.dot(d) / d.squaredNorm(), t0, t1);
   const auto march = [&](double from, double to) {
     const double direction = to > from ? 1.0 : -1.0;
     double start = from;
     while ((to - start) * direction > 0.0) {
-      const double s_start = (y0 + start * d).norm();
-      const double step = std::max(s_start, 1e-3 * k.radius) / d_norm;
+      const double s_start = std::max((y0 + start * d).norm(), 1e-3 * k.radius);
+      const double step = s_start / d_norm;
       const double end = (to - start) * direction <= 1.5 * step ? to : start + direction * step;
-      add_outside_panel(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
+      const double length = std::abs(end - start) * d_norm;
+      add_outside_panel(k, y0, d, kappa, std::min(start, end), std::max(start, end),
+                        gauss_rule(nodes_for(length, s_start)), sums);
       start = end;
     }
   };
@@ -150,7 +159,7 @@ void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const 
 }
 
 void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen::Vector3d& from,
-              const Eigen::Vector3d& to, const GaussRule& rule, FaceSums& sums) {
+              const Eigen::Vector3d& to, FaceSums& sums) {
   const double kappa = normal.dot(from.cross(to));  // dθ/dt · s²
   if (kappa == 0.0) return;                          // edge line through the foot point
   const Eigen::Vector3d y0 = from - k.h * normal;
@@ -179,14 +188,13 @@ void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen
     if (k.disc_radius > 0.0 && y_mid.squaredNorm() <= k.disc_radius * k.disc_radius)
       add_inside_piece(k, y0, d, kappa, t0, t1, sums);
     else
-      add_outside_piece(k, y0, d, kappa, t0, t1, rule, sums);
+      add_outside_piece(k, y0, d, kappa, t0, t1, sums);
   }
 }
 
 }  // namespace
 
-Covariance cell_second_moment(const ConvexCell& cell, double radius, const CellMomentOptions& options) {
-  const GaussRule& rule = gauss_rule(options.gauss_nodes);
+Covariance cell_second_moment(const ConvexCell& cell, double radius) {
   Covariance total = Covariance::Zero();
   for (const CellFace& face : cell.faces()) {
     if (face.offset <= 0.0) continue;  // the site lies on this face: its cone has no volume
@@ -194,7 +202,7 @@ Covariance cell_second_moment(const ConvexCell& cell, double radius, const CellM
     FaceSums sums;
     const std::size_t count = face.polygon.size();
     for (std::size_t i = 0; i < count; ++i)
-      add_edge(constants, face.normal, face.polygon[i], face.polygon[(i + 1) % count], rule, sums);
+      add_edge(constants, face.normal, face.polygon[i], face.polygon[(i + 1) % count], sums);
     const Eigen::Vector3d& n = face.normal;
     total += sums.nn * (n * n.transpose()) + n * sums.ne.transpose() + sums.ne * n.transpose() + sums.ee;
   }

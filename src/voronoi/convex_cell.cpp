@@ -103,19 +103,17 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
         append_unless_duplicate(cut_points_, crossing, tolerance);
       }
     }
-    // Drop consecutive duplicates created by near-vertex crossings.
-    std::vector<Eigen::Vector3d> cleaned;
-    cleaned.reserve(clipped_.size());
-    for (const Eigen::Vector3d& point : clipped_) {
-      if (cleaned.empty() || (cleaned.back() - point).cwiseAbs().maxCoeff() > tolerance)
-        cleaned.push_back(point);
+    // Drop consecutive duplicates created by near-vertex crossings (in place, no allocation).
+    std::size_t unique = 0;
+    for (std::size_t i = 0; i < clipped_.size(); ++i) {
+      if (unique == 0 || (clipped_[unique - 1] - clipped_[i]).cwiseAbs().maxCoeff() > tolerance)
+        clipped_[unique++] = clipped_[i];
     }
-    while (cleaned.size() > 1 &&
-           (cleaned.back() - cleaned.front()).cwiseAbs().maxCoeff() <= tolerance)
-      cleaned.pop_back();
-    if (cleaned.size() >= 3) {
-      if (kept != f) faces_[kept] = std::move(faces_[f]);
-      faces_[kept].polygon = std::move(cleaned);
+    while (unique > 1 && (clipped_[unique - 1] - clipped_[0]).cwiseAbs().maxCoeff() <= tolerance) --unique;
+    clipped_.resize(unique);
+    if (unique >= 3) {
+      if (kept != f) std::swap(faces_[kept], faces_[f]);
+      faces_[kept].polygon.swap(clipped_);  // the old polygon's storage becomes the next scratch
       ++kept;
     }
   }

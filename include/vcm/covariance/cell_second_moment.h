@@ -10,11 +10,6 @@
 
 namespace vcm {
 
-/// Options of cell_second_moment(); the defaults live here and nowhere else.
-struct CellMomentOptions {
-  int gauss_nodes = 8;  //!< Gauss–Legendre nodes per panel on edge pieces outside the ball
-};
-
 /// Second moment of cell ∩ B(0,R) about the origin (design note §2).
 ///
 /// cell ∩ B is the union of the cones from 0 over the faces. For a face on n·x = h, put
@@ -25,13 +20,11 @@ struct CellMomentOptions {
 /// theorem in polar coordinates the face integral is ∮ W dθ along its edges, dθ = n·(A×B)/s² dt.
 /// Edge pieces inside the ball are polynomial in t and integrated exactly; pieces outside are
 /// smooth (s ≥ a) and integrated by Gauss–Legendre on panels graded from the point closest to
-/// the face's foot point, so near-degenerate fans stay accurate (≈1e-11 relative with 8 nodes).
+/// the face's foot point, so near-degenerate fans stay accurate (4–8 nodes per panel by its length/distance ratio; ≈1e-11 relative).
 ///
 /// @param[in] cell     convex cell containing the origin, every face offset h > 0
 /// @param[in] radius   R > 0
-/// @param[in] options  quadrature nodes
 /// @return ∫_{cell ∩ B(0,R)} x xᵀ dx, symmetric positive semi-definite
-[[nodiscard]] Covariance cell_second_moment(const ConvexCell& cell, double radius,
-                                            const CellMomentOptions& options = {});
+[[nodiscard]] Covariance cell_second_moment(const ConvexCell& cell, double radius);
 
 }  // namespace vcm
