@@ -1,8 +1,8 @@
 // src/io/read_point_cloud.cpp — format dispatch, and the text formats XYZ, CSV and OFF.
 //
 // Every reader gets the whole file in one buffer and parses numbers with std::from_chars; the
-// PLY reader lives in ply_reader.cpp. Rows are collected into a growing vector, so a count in a
-// header (OFF) is never trusted for an allocation beyond what the file's size can hold.
+// PLY reader lives in ply_reader.cpp. A first pass over the lines counts the rows, so that the
+// cloud is allocated once, and a count in a header (OFF) is never trusted beyond that.
 #include "vcm/io/read_point_cloud.h"
 
 #include "io/ply_reader.h"
@@ -22,8 +22,8 @@ namespace {
 using detail::check_coordinate;
 using detail::LineReader;
 using detail::next_token;
-using detail::ParsedTable;
 using detail::parse_double;
+using detail::PointCloudBuilder;
 using detail::quote_token;
 using detail::throw_input_error;
 using detail::trim_blanks;
@@ -36,46 +36,61 @@ std::string lower_case(std::string_view text) {
   return lowered;
 }
 
+/// Whether an XYZ line holds data (not blank, not a '#' comment); first is its first token.
+bool is_xyz_data(std::string_view line, std::string_view& first) {
+  return next_token(line, first) && first.front() != '#';
+}
+
 /// .xyz / .txt: "x y z" or "x y z nx ny nz" on every data line.
-ParsedTable read_xyz(const std::string& file, std::string_view text) {
-  ParsedTable table;
-  LineReader lines(text);
+PointCloud read_xyz(const std::string& file, std::string_view text) {
+  // First pass: count the data lines, and the numbers on the first one, to allocate once.
+  std::size_t data_lines = 0;
+  std::size_t first_count = 0;
+  LineReader scan(text);
   std::string_view line;
-  std::size_t column_count = 0;  // set by the first data line
-  std::size_t first_data_line = 0;
-  std::array<double, 6> row{};
-  while (lines.next(line)) {
+  std::string_view token;
+  while (scan.next(line)) {
+    if (!is_xyz_data(line, token)) continue;
+    if (data_lines++ > 0) continue;
     std::string_view rest = line;
-    std::string_view token;
+    while (next_token(rest, token)) ++first_count;
+  }
+  const std::size_t column_count = first_count == 6 ? 6 : 3;  // other counts fail below
+  std::vector<std::string> names{"x", "y", "z"};
+  if (column_count == 6) names.insert(names.end(), {"nx", "ny", "nz"});
+  PointCloudBuilder builder(names, {0, 1, 2}, data_lines);
+
+  LineReader lines(text);
+  std::size_t first_data_line = 0;
+  std::size_t row = 0;
+  std::array<double, 6> values{};
+  while (lines.next(line)) {
+    if (!is_xyz_data(line, token)) continue;
+    std::string_view rest = line;
     std::size_t count = 0;
     while (next_token(rest, token)) {
-      if (count == 0 && token.front() == '#') break;  // a comment line
-      if (count < row.size() && !parse_double(token, row[count])) {
+      if (count < values.size() && !parse_double(token, values[count])) {
         throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(token));
       }
       ++count;
     }
-    if (count == 0) continue;
     if (count != 3 && count != 6) {
       throw_input_error(file, lines.line_number(),
                         "expected 3 or 6 numbers, got " + std::to_string(count));
     }
-    if (column_count == 0) {
-      column_count = count;
-      first_data_line = lines.line_number();
-    } else if (count != column_count) {
+    if (first_data_line == 0) first_data_line = lines.line_number();
+    if (count != column_count) {
       throw_input_error(file, lines.line_number(),
                         "expected " + std::to_string(column_count) + " numbers as on line " +
                             std::to_string(first_data_line) + ", got " + std::to_string(count));
     }
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      check_coordinate(file, lines.line_number(), "", row[axis]);
+    for (std::size_t column = 0; column < count; ++column) {
+      if (column < 3) check_coordinate(file, lines.line_number(), "", values[column]);
+      builder.set(row, column, values[column]);
     }
-    table.values.insert(table.values.end(), row.begin(), row.begin() + count);
+    ++row;
   }
-  table.column_names = {"x", "y", "z"};
-  if (column_count == 6) table.column_names.insert(table.column_names.end(), {"nx", "ny", "nz"});
-  return table;
+  return builder.finish(file, row);
 }
 
 /// Splits a CSV line at commas, each field without surrounding blanks.
@@ -90,12 +105,11 @@ void split_fields(std::string_view line, std::vector<std::string_view>& fields) 
 }
 
 /// .csv: a header row naming the columns, then one row of numbers per point.
-ParsedTable read_csv(const std::string& file, std::string_view text) {
+PointCloud read_csv(const std::string& file, std::string_view text) {
   constexpr std::string_view byte_order_mark = "\xEF\xBB\xBF";
   if (text.substr(0, byte_order_mark.size()) == byte_order_mark) {
     text.remove_prefix(byte_order_mark.size());
   }
-  ParsedTable table;
   LineReader lines(text);
   std::string_view line;
   std::vector<std::string_view> fields;
@@ -105,6 +119,8 @@ ParsedTable read_csv(const std::string& file, std::string_view text) {
   const std::size_t header_line = lines.line_number();
 
   split_fields(line, fields);
+  std::vector<std::string> names;
+  std::array<std::size_t, 3> xyz_columns{0, 0, 0};
   std::array<bool, 3> found{false, false, false};
   constexpr std::array<std::string_view, 3> axis_names{"x", "y", "z"};
   for (std::string_view name : fields) {
@@ -112,21 +128,18 @@ ParsedTable read_csv(const std::string& file, std::string_view text) {
       name = name.substr(1, name.size() - 2);
     }
     if (name.empty()) throw_input_error(file, header_line, "empty column name in the header");
-    if (std::find(table.column_names.begin(), table.column_names.end(), name) !=
-        table.column_names.end()) {
-      throw_input_error(file, header_line, "duplicate column " + quote_token(name));
-    }
     const std::string lowered = lower_case(name);
     const auto axis = std::find(axis_names.begin(), axis_names.end(), lowered);
+    const std::string stored = axis != axis_names.end() ? lowered : std::string(name);
+    if (std::find(names.begin(), names.end(), stored) != names.end()) {
+      throw_input_error(file, header_line, "duplicate column " + quote_token(name));
+    }
     if (axis != axis_names.end()) {
       const auto index = static_cast<std::size_t>(axis - axis_names.begin());
-      if (found[index]) throw_input_error(file, header_line, "duplicate column " + quote_token(name));
       found[index] = true;
-      table.xyz_columns[index] = table.column_names.size();
-      table.column_names.push_back(lowered);
-    } else {
-      table.column_names.emplace_back(name);
+      xyz_columns[index] = names.size();
     }
+    names.push_back(stored);
   }
   for (std::size_t axis = 0; axis < 3; ++axis) {
     if (!found[axis]) {
@@ -136,7 +149,12 @@ ParsedTable read_csv(const std::string& file, std::string_view text) {
     }
   }
 
-  const std::size_t column_count = table.column_names.size();
+  // Every non-blank line after the header is a row: count them to allocate once.
+  std::size_t row_capacity = 0;
+  for (LineReader scan = lines; scan.next(line);) row_capacity += !trim_blanks(line).empty();
+  PointCloudBuilder builder(names, xyz_columns, row_capacity);
+  const std::size_t column_count = names.size();
+  std::size_t row = 0;
   while (lines.next(line)) {
     if (trim_blanks(line).empty()) continue;
     split_fields(line, fields);
@@ -149,19 +167,20 @@ ParsedTable read_csv(const std::string& file, std::string_view text) {
       double value = 0.0;
       if (fields[column].empty()) {
         throw_input_error(file, lines.line_number(),
-                          "empty field in column " + quote_token(table.column_names[column]));
+                          "empty field in column " + quote_token(names[column]));
       }
       if (!parse_double(fields[column], value)) {
-        throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(fields[column]));
+        throw_input_error(file, lines.line_number(),
+                          "non-numeric token " + quote_token(fields[column]));
       }
-      table.values.push_back(value);
+      if (column == xyz_columns[0] || column == xyz_columns[1] || column == xyz_columns[2]) {
+        check_coordinate(file, lines.line_number(), "", value);
+      }
+      builder.set(row, column, value);
     }
-    const double* row = table.values.data() + table.values.size() - column_count;
-    for (const std::size_t column : table.xyz_columns) {
-      check_coordinate(file, lines.line_number(), "", row[column]);
-    }
+    ++row;
   }
-  return table;
+  return builder.finish(file, row);
 }
 
 /// The next line of an OFF file with text in it, its '#' comment removed.
@@ -183,7 +202,7 @@ bool is_off_keyword(std::string_view keyword, bool& has_normals) {
 }
 
 /// .off: "OFF", "V F E", then V vertex lines "x y z ..."; faces are not read.
-ParsedTable read_off(const std::string& file, std::string_view text) {
+PointCloud read_off(const std::string& file, std::string_view text) {
   LineReader lines(text);
   std::string_view line;
   std::string_view keyword;
@@ -191,7 +210,8 @@ ParsedTable read_off(const std::string& file, std::string_view text) {
   std::string_view rest = line;
   bool has_normals = false;
   if (!next_token(rest, keyword) || !is_off_keyword(keyword, has_normals)) {
-    throw_input_error(file, lines.line_number(), "expected an 'OFF' header, got " + quote_token(line));
+    throw_input_error(file, lines.line_number(),
+                      "expected an 'OFF' header, got " + quote_token(line));
   }
 
   // The counts follow on the same line or on the next one.
@@ -205,17 +225,18 @@ ParsedTable read_off(const std::string& file, std::string_view text) {
   const auto [end, error] =
       std::from_chars(count_token.data(), count_token.data() + count_token.size(), vertex_count);
   if (error != std::errc() || end != count_token.data() + count_token.size()) {
-    throw_input_error(file, lines.line_number(), "invalid vertex count " + quote_token(count_token));
+    throw_input_error(file, lines.line_number(),
+                      "invalid vertex count " + quote_token(count_token));
   }
 
-  ParsedTable table;
   const std::size_t needed = has_normals ? 6 : 3;
-  table.column_names = {"x", "y", "z"};
-  if (has_normals) table.column_names.insert(table.column_names.end(), {"nx", "ny", "nz"});
-  // Each vertex line takes at least two bytes per number: a bound on what the file can hold.
-  const std::uint64_t fitting = (text.size() - lines.offset()) / (2 * needed) + 1;
-  table.values.reserve(std::min(vertex_count, fitting) * needed);
-  std::array<double, 6> row{};
+  std::vector<std::string> names{"x", "y", "z"};
+  if (has_normals) names.insert(names.end(), {"nx", "ny", "nz"});
+  // Each vertex takes a line: the lines left with text in them bound the rows to allocate.
+  std::size_t lines_left = 0;
+  for (LineReader scan = lines; next_off_line(scan, line);) ++lines_left;
+  PointCloudBuilder builder(names, {0, 1, 2}, std::min<std::uint64_t>(vertex_count, lines_left));
+  std::array<double, 6> values{};
   for (std::uint64_t vertex = 0; vertex < vertex_count; ++vertex) {
     if (!next_off_line(lines, line)) {
       throw_input_error(file, 0,
@@ -226,7 +247,7 @@ ParsedTable read_off(const std::string& file, std::string_view text) {
     std::string_view token;
     std::size_t count = 0;
     while (count < needed && next_token(rest, token)) {
-      if (!parse_double(token, row[count])) {
+      if (!parse_double(token, values[count])) {
         throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(token));
       }
       ++count;
@@ -236,12 +257,12 @@ ParsedTable read_off(const std::string& file, std::string_view text) {
                         "expected " + std::to_string(needed) + " numbers per vertex, got " +
                             std::to_string(count));
     }
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      check_coordinate(file, lines.line_number(), "", row[axis]);
+    for (std::size_t column = 0; column < needed; ++column) {
+      if (column < 3) check_coordinate(file, lines.line_number(), "", values[column]);
+      builder.set(vertex, column, values[column]);
     }
-    table.values.insert(table.values.end(), row.begin(), row.begin() + needed);
   }
-  return table;
+  return builder.finish(file, vertex_count);
 }
 
 }  // namespace
@@ -251,7 +272,7 @@ PointCloud read_point_cloud(const std::string& path) {
   if (std::filesystem::is_directory(path, ignored)) throw InputError(path + ": is a directory");
 
   const std::string extension = lower_case(std::filesystem::path(path).extension().string());
-  using Reader = ParsedTable (*)(const std::string&, std::string_view);
+  using Reader = PointCloud (*)(const std::string&, std::string_view);
   Reader reader = nullptr;
   if (extension == ".ply") {
     reader = detail::read_ply;
@@ -262,14 +283,14 @@ PointCloud read_point_cloud(const std::string& path) {
   } else if (extension == ".off") {
     reader = read_off;
   } else if (extension.empty()) {
-    throw InputError(path + ": no file extension to tell the format (accepted: " +
-                     accepted_extensions + ")");
+    throw InputError(
+        path + ": no file extension to tell the format (accepted: " + accepted_extensions + ")");
   } else {
-    throw InputError(path + ": unknown file extension " + quote_token(extension) + " (accepted: " +
-                     accepted_extensions + ")");
+    throw InputError(path + ": unknown file extension " + quote_token(extension) +
+                     " (accepted: " + accepted_extensions + ")");
   }
-  const std::string bytes = detail::load_file(path);
-  return detail::make_point_cloud(path, reader(path, bytes));
+  const detail::FileBytes bytes = detail::load_file(path);
+  return reader(path, bytes.view());
 }
 
 }  // namespace vcm

@@ -1,17 +1,21 @@
-// src/io/read_support.cpp — file loading, number parsing and table splitting for the readers.
+// src/io/read_support.cpp — file loading, number parsing and the PointCloudBuilder of the readers.
 #include "io/read_support.h"
 
 #include "vcm/errors.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <cstdint>
 #include <cstring>
+#include <limits>
+#include <new>
 #include <system_error>
 
 namespace vcm::detail {
@@ -34,6 +38,23 @@ class FileDescriptor {
 
 std::string errno_text(int error_number) { return std::strerror(error_number); }
 
+/// The value of a number whose magnitude from_chars found out of range: ±inf when it is huge,
+/// ±0 when it is tiny. The exponent's sign tells which ("1e999", "-1e-999"); without an exponent
+/// a number >= 1 can only overflow and one < 1 only underflow.
+double out_of_range_value(std::string_view number) {
+  const bool negative = number.front() == '-';
+  const std::size_t exponent = number.find_first_of("eE");
+  bool huge = false;
+  if (exponent != std::string_view::npos) {
+    huge = exponent + 1 < number.size() && number[exponent + 1] != '-';
+  } else {
+    const std::string_view integer_part = number.substr(0, number.find('.'));
+    huge = integer_part.find_first_of("123456789") != std::string_view::npos;
+  }
+  const double magnitude = huge ? std::numeric_limits<double>::infinity() : 0.0;
+  return negative ? -magnitude : magnitude;
+}
+
 }  // namespace
 
 void throw_input_error(const std::string& file, std::size_t line, const std::string& what) {
@@ -41,7 +62,20 @@ void throw_input_error(const std::string& file, std::size_t line, const std::str
   throw InputError(file + ":" + std::to_string(line) + ": " + what);
 }
 
-std::string load_file(const std::string& path) {
+void advise_huge_pages(void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::size_t page = 4096;
+  if (bytes < (std::size_t{4} << 20)) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + page - 1) & ~(page - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(page - 1);
+  if (end > begin) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+FileBytes load_file(const std::string& path) {
   const FileDescriptor file(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (file.get() < 0) throw_input_error(path, 0, "cannot open file (" + errno_text(errno) + ")");
   struct stat status {};
@@ -50,23 +84,36 @@ std::string load_file(const std::string& path) {
   }
   if (S_ISDIR(status.st_mode)) throw_input_error(path, 0, "is a directory");
 
-  // Regular files are read in one go at their size; pipes and the like grow as they are read.
-  std::string bytes;
-  std::size_t used = 0;
-  std::size_t capacity = S_ISREG(status.st_mode) ? static_cast<std::size_t>(status.st_size) : 0;
-  bytes.resize(capacity < 4096 ? 4096 : capacity + 1);
+  // A regular file is read in one go at its size (+1 to see the end); anything else grows.
+  FileBytes bytes;
+  std::size_t capacity =
+      S_ISREG(status.st_mode) ? static_cast<std::size_t>(status.st_size) + 1 : std::size_t{1} << 16;
+  const auto allocate = [&](std::size_t size) {
+    try {
+      return std::make_unique_for_overwrite<char[]>(size);
+    } catch (const std::bad_alloc&) {
+      throw_input_error(path, 0,
+                        "too large to read into memory (" + std::to_string(size) + " bytes)");
+    }
+  };
+  bytes.data_ = allocate(capacity);
+  advise_huge_pages(bytes.data_.get(), capacity);
   for (;;) {
-    if (used == bytes.size()) bytes.resize(bytes.size() * 2);
-    const ssize_t count = ::read(file.get(), bytes.data() + used, bytes.size() - used);
+    if (bytes.size_ == capacity) {
+      auto grown = allocate(2 * capacity);
+      std::memcpy(grown.get(), bytes.data_.get(), bytes.size_);
+      bytes.data_ = std::move(grown);
+      capacity *= 2;
+    }
+    const ssize_t count =
+        ::read(file.get(), bytes.data_.get() + bytes.size_, capacity - bytes.size_);
     if (count < 0) {
       if (errno == EINTR) continue;
       throw_input_error(path, 0, "cannot read file (" + errno_text(errno) + ")");
     }
-    if (count == 0) break;
-    used += static_cast<std::size_t>(count);
+    if (count == 0) return bytes;
+    bytes.size_ += static_cast<std::size_t>(count);
   }
-  bytes.resize(used);
-  return bytes;
 }
 
 bool parse_double(std::string_view token, double& value) {
@@ -81,9 +128,7 @@ bool parse_double(std::string_view token, double& value) {
   const auto [end, error] = std::from_chars(first, last, parsed, std::chars_format::general);
   if (end != last) return false;
   if (error == std::errc::result_out_of_range) {
-    // from_chars leaves the value alone when it does not fit; strtod gives ±HUGE_VAL or ±0.
-    const std::string copy(first, last);
-    parsed = std::strtod(copy.c_str(), nullptr);
+    parsed = out_of_range_value(std::string_view(first, static_cast<std::size_t>(last - first)));
   } else if (error != std::errc()) {
     return false;
   }
@@ -93,8 +138,11 @@ bool parse_double(std::string_view token, double& value) {
 
 std::string quote_token(std::string_view token) {
   constexpr std::size_t max_shown = 40;
-  if (token.size() <= max_shown) return "'" + std::string(token) + "'";
-  return "'" + std::string(token.substr(0, max_shown)) + "...'";
+  std::string text = "'";  // appended piece by piece: "'" + std::string trips GCC 12's -Wrestrict
+  text.append(token.substr(0, max_shown));
+  if (token.size() > max_shown) text.append("...");
+  text.append("'");
+  return text;
 }
 
 void check_coordinate(const std::string& file, std::size_t line, const std::string& where,
@@ -121,41 +169,46 @@ bool LineReader::next(std::string_view& line) {
   return true;
 }
 
-PointCloud make_point_cloud(const std::string& file, const ParsedTable& table) {
-  const std::size_t column_count = table.column_names.size();
-  const std::size_t row_count = column_count == 0 ? 0 : table.values.size() / column_count;
+PointCloudBuilder::PointCloudBuilder(const std::vector<std::string>& column_names,
+                                     const std::array<std::size_t, 3>& xyz_columns,
+                                     std::size_t row_capacity)
+    : row_capacity_(row_capacity),
+      destinations_(column_names.size()),
+      strides_(column_names.size()) {
+  const auto rows = static_cast<Eigen::Index>(row_capacity);
+  const auto extra_count = static_cast<Eigen::Index>(column_names.size() - 3);
+  cloud_.positions.resize(rows, 3);
+  cloud_.extra_values.resize(rows, extra_count);
+  advise_huge_pages(cloud_.positions.data(), row_capacity * 3 * sizeof(double));
+  advise_huge_pages(cloud_.extra_values.data(),
+                    row_capacity * static_cast<std::size_t>(extra_count) * sizeof(double));
+  // x y z go to their position column (row-major, stride 3), the others to the next extra
+  // column (column-major, stride 1), in file order.
+  Eigen::Index extra = 0;
+  for (std::size_t column = 0; column < column_names.size(); ++column) {
+    const auto axis = std::find(xyz_columns.begin(), xyz_columns.end(), column);
+    if (axis != xyz_columns.end()) {
+      destinations_[column] = cloud_.positions.data() + (axis - xyz_columns.begin());
+      strides_[column] = 3;
+      continue;
+    }
+    cloud_.extra_names.push_back(column_names[column]);
+    destinations_[column] = cloud_.extra_values.col(extra++).data();
+    strides_[column] = 1;
+  }
+}
+
+PointCloud PointCloudBuilder::finish(const std::string& file, std::size_t row_count) {
   if (row_count == 0) throw_input_error(file, 0, "no points");
   if (row_count < 4) {
     throw_input_error(file, 0, std::to_string(row_count) + " points, at least 4 are needed");
   }
-
-  // Extras are every column that is not x, y or z, in file order.
-  std::vector<std::size_t> extra_columns;
-  PointCloud cloud;
-  for (std::size_t column = 0; column < column_count; ++column) {
-    const bool is_position = column == table.xyz_columns[0] || column == table.xyz_columns[1] ||
-                             column == table.xyz_columns[2];
-    if (is_position) continue;
-    extra_columns.push_back(column);
-    cloud.extra_names.push_back(table.column_names[column]);
+  if (row_count < row_capacity_) {
+    const auto rows = static_cast<Eigen::Index>(row_count);
+    cloud_.positions.conservativeResize(rows, 3);
+    cloud_.extra_values.conservativeResize(rows, cloud_.extra_values.cols());
   }
-
-  const auto rows = static_cast<Eigen::Index>(row_count);
-  cloud.positions.resize(rows, 3);
-  cloud.extra_values.resize(rows, static_cast<Eigen::Index>(extra_columns.size()));
-  for (Eigen::Index row = 0; row < rows; ++row) {
-    const double* row_values = table.values.data() + static_cast<std::size_t>(row) * column_count;
-    for (int axis = 0; axis < 3; ++axis) {
-      cloud.positions(row, axis) = row_values[table.xyz_columns[static_cast<std::size_t>(axis)]];
-    }
-  }
-  for (std::size_t extra = 0; extra < extra_columns.size(); ++extra) {
-    double* destination = cloud.extra_values.col(static_cast<Eigen::Index>(extra)).data();
-    for (std::size_t row = 0; row < row_count; ++row) {
-      destination[row] = table.values[row * column_count + extra_columns[extra]];
-    }
-  }
-  return cloud;
+  return std::move(cloud_);
 }
 
 }  // namespace vcm::detail

@@ -1,26 +1,20 @@
 // src/io/read_support.h — internal helpers shared by the point-cloud readers (not installed).
 //
-// Every reader turns a file's bytes into a ParsedTable (all per-point columns, row-major), and
-// make_point_cloud() splits that into positions and extras. Errors are vcm::InputError with one
-// line, "file:line: what" (or "file: what" where no line applies).
+// Every reader gets the whole file as one buffer (FileBytes) and fills the final PointCloud arrays
+// through a PointCloudBuilder, whose row capacity the reader bounds by the file's size. Errors
+// are vcm::InputError with one line, "file:line: what" (or "file: what" where no line applies).
 #pragma once
 
 #include "vcm/io/point_cloud.h"
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace vcm::detail {
-
-/// All columns that a reader found, before x y z are split from the extras.
-struct ParsedTable {
-  std::vector<std::string> column_names;  //!< every per-point column, file order
-  std::array<std::size_t, 3> xyz_columns{0, 1, 2};  //!< indices of x, y, z in column_names
-  std::vector<double> values;  //!< row-major, #rows by column_names.size()
-};
 
 /// Throws InputError "file:line: what", or "file: what" when line is 0.
 /// @param[in] file  the path as the user gave it
@@ -29,25 +23,44 @@ struct ParsedTable {
 [[noreturn]] void throw_input_error(const std::string& file, std::size_t line,
                                     const std::string& what);
 
-/// The whole file as bytes, read in one go.
+/// The bytes of a whole file, read in one go.
+class FileBytes {
+ public:
+  [[nodiscard]] std::string_view view() const { return {data_.get(), size_}; }
+
+ private:
+  friend FileBytes load_file(const std::string& path);
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0;
+};
+
+/// Reads a whole file.
 /// @param[in] path  file to read
-/// @throws InputError "path: cannot open file (reason)", "path: is a directory", read errors
-[[nodiscard]] std::string load_file(const std::string& path);
+/// @throws InputError "path: cannot open file (reason)", "path: is a directory", read errors,
+///         "path: too large to read into memory (N bytes)"
+[[nodiscard]] FileBytes load_file(const std::string& path);
+
+/// Asks the kernel to back a large buffer that is about to be filled with huge pages
+/// (madvise MADV_HUGEPAGE; a hint, ignored where unsupported). First-touch page faults, one per
+/// 4 KiB page otherwise, cost more than the parsing itself on some virtual machines.
+/// @param[in] data   start of the buffer
+/// @param[in] bytes  its size; buffers under 4 MiB are left alone
+void advise_huge_pages(void* data, std::size_t bytes);
 
 /// Parses exactly one number (std::from_chars, plus an optional leading '+'; "nan", "inf" and
-/// out-of-range magnitudes, which become ±inf or 0, are accepted).
+/// out-of-range magnitudes, which become ±inf or ±0, are accepted). Independent of the locale.
 /// @param[in]  token  the characters of the number, no surrounding whitespace
 /// @param[out] value  the number when true is returned, untouched otherwise
 /// @return false when token is not entirely one number
 [[nodiscard]] bool parse_double(std::string_view token, double& value);
 
-/// token in single quotes for a message, cut to 40 characters ("'abc'", "'aaaa…'").
+/// token in single quotes for a message, cut to 40 characters ("'abc'", "'aaaa...'").
 [[nodiscard]] std::string quote_token(std::string_view token);
 
 /// Throws InputError "file:line: coordinate is not finite (nan)" unless value is finite.
 /// @param[in] file   the path for the message
 /// @param[in] line   1-based line, 0 for none
-/// @param[in] where  prefix placed before the text when not empty ("vertex 17: ")
+/// @param[in] where  prefix placed before the text when not empty ("vertex 17 of 1000: ")
 /// @param[in] value  the coordinate to check
 void check_coordinate(const std::string& file, std::size_t line, const std::string& where,
                       double value);
@@ -99,11 +112,36 @@ class LineReader {
   std::size_t line_number_ = 0;
 };
 
-/// Splits a table into a PointCloud: x y z into positions, every other column into the extras,
-/// in file order.
-/// @param[in] file   the path, for messages
-/// @param[in] table  columns and row-major values
-/// @throws InputError "file: no points" or "file: 3 points, at least 4 are needed"
-[[nodiscard]] PointCloud make_point_cloud(const std::string& file, const ParsedTable& table);
+/// Fills a PointCloud in place: positions #capacity by 3 and extras #capacity by E are allocated
+/// once, and set() writes each value where it belongs.
+class PointCloudBuilder {
+ public:
+  /// @param[in] column_names  every per-point column, file order
+  /// @param[in] xyz_columns   indices of x, y, z in column_names
+  /// @param[in] row_capacity  rows to allocate: at most the rows the file can hold, as bounded by
+  ///                          its size, never a count taken on trust from a header
+  PointCloudBuilder(const std::vector<std::string>& column_names,
+                    const std::array<std::size_t, 3>& xyz_columns, std::size_t row_capacity);
+  // destinations_ point into cloud_'s buffers: a copy would write into the original's.
+  PointCloudBuilder(const PointCloudBuilder&) = delete;
+  PointCloudBuilder& operator=(const PointCloudBuilder&) = delete;
+
+  /// Stores one value. @pre row < row_capacity, column < column_names.size()
+  void set(std::size_t row, std::size_t column, double value) {
+    destinations_[column][row * strides_[column]] = value;
+  }
+
+  /// The cloud of the first row_count rows.
+  /// @param[in] file       the path, for messages
+  /// @param[in] row_count  rows filled, <= row_capacity
+  /// @throws InputError "file: no points" or "file: 3 points, at least 4 are needed"
+  [[nodiscard]] PointCloud finish(const std::string& file, std::size_t row_count);
+
+ private:
+  PointCloud cloud_;
+  std::size_t row_capacity_;
+  std::vector<double*> destinations_;  //!< per column: its first value
+  std::vector<std::size_t> strides_;   //!< per column: distance between rows (3 or 1)
+};
 
 }  // namespace vcm::detail

@@ -1,0 +1,267 @@
+// src/io/write_point_cloud.cpp — PLY and CSV output through a temporary file that is renamed.
+//
+// Rows are formatted into a 4 MiB buffer (memcpy for binary, std::to_chars for text, which gives
+// the shortest text that reads back to the same double) and written with POSIX write(); the
+// temporary file is closed, checked, and renamed onto the output only when everything succeeded.
+#include "vcm/io/write_point_cloud.h"
+
+#include "vcm/errors.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string_view>
+
+namespace vcm {
+namespace {
+
+enum class OutputFormat { Ply, Csv };
+
+/// A file "final_path.tmp-XXXXXX" next to the output. It is removed when this object goes away,
+/// unless commit() renamed it onto the output first.
+class TemporaryOutput {
+ public:
+  explicit TemporaryOutput(std::string final_path) : final_path_(std::move(final_path)) {
+    constexpr std::string_view alphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    std::random_device entropy;
+    std::mt19937 generator(entropy());
+    std::uniform_int_distribution<std::size_t> pick(0, alphabet.size() - 1);
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      std::string suffix(6, 'X');
+      for (char& c : suffix) c = alphabet[pick(generator)];
+      temporary_path_ = final_path_ + ".tmp-" + suffix;
+      // O_EXCL: never reuse another writer's file; mode 0666 lets the umask decide, as for any
+      // new file (mkstemp would force 0600 onto the renamed output).
+      descriptor_ = ::open(temporary_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+      if (descriptor_ >= 0) return;
+      if (errno != EEXIST) fail(errno);
+    }
+    fail(EEXIST);
+  }
+  TemporaryOutput(const TemporaryOutput&) = delete;
+  TemporaryOutput& operator=(const TemporaryOutput&) = delete;
+  ~TemporaryOutput() {
+    if (descriptor_ >= 0) ::close(descriptor_);
+    if (!committed_) ::unlink(temporary_path_.c_str());
+  }
+
+  void write(const char* bytes, std::size_t size) {
+    while (size > 0) {
+      const ssize_t written = ::write(descriptor_, bytes, size);
+      if (written < 0) {
+        if (errno == EINTR) continue;
+        fail(errno);
+      }
+      bytes += written;
+      size -= static_cast<std::size_t>(written);
+    }
+  }
+
+  /// Closes the file and renames it onto the output.
+  void commit() {
+    const int descriptor = descriptor_;
+    descriptor_ = -1;
+    if (::close(descriptor) != 0) fail(errno);
+    if (::rename(temporary_path_.c_str(), final_path_.c_str()) != 0) fail(errno);
+    committed_ = true;
+  }
+
+ private:
+  [[noreturn]] void fail(int error_number) const {
+    throw OutputError(final_path_ + ": cannot write (" + std::strerror(error_number) + ")");
+  }
+
+  std::string final_path_;
+  std::string temporary_path_;
+  int descriptor_ = -1;  //!< open while writing, -1 once closed
+  bool committed_ = false;
+};
+
+/// Collects bytes in a large buffer and hands them to the file a chunk at a time.
+class ChunkedWriter {
+ public:
+  static constexpr std::size_t chunk_bytes = std::size_t{1} << 22;
+
+  explicit ChunkedWriter(TemporaryOutput& output) : output_(output), buffer_(chunk_bytes) {}
+
+  /// A pointer to at least size free bytes; call advance() with the number actually used.
+  char* room(std::size_t size) {
+    if (buffer_.size() - used_ < size) flush();
+    if (buffer_.size() < size) buffer_.resize(size);
+    return buffer_.data() + used_;
+  }
+  void advance(std::size_t size) { used_ += size; }
+  void append(std::string_view text) {
+    std::memcpy(room(text.size()), text.data(), text.size());
+    advance(text.size());
+  }
+  void flush() {
+    output_.write(buffer_.data(), used_);
+    used_ = 0;
+  }
+
+ private:
+  TemporaryOutput& output_;
+  std::vector<char> buffer_;
+  std::size_t used_ = 0;
+};
+
+template <class Scalar>
+char* store_little_endian(char* destination, Scalar value) {
+  std::memcpy(destination, &value, sizeof(Scalar));
+  if constexpr (std::endian::native == std::endian::big) {
+    std::reverse(destination, destination + sizeof(Scalar));
+  }
+  return destination + sizeof(Scalar);
+}
+
+/// The shortest text that reads back to value; NaN as "nan" whatever its sign bit.
+char* format_double(char* destination, char* end, double value) {
+  if (std::isnan(value)) return std::copy_n("nan", 3, destination);
+  return std::to_chars(destination, end, value).ptr;
+}
+
+char* format_integer(char* destination, char* end, double value) {
+  return std::to_chars(destination, end, static_cast<std::int32_t>(value)).ptr;
+}
+
+void check_arguments(const std::vector<OutputColumn>& columns,
+                     const Eigen::Ref<const Eigen::MatrixXd>& values) {
+  if (static_cast<std::size_t>(values.cols()) != columns.size()) {
+    throw std::invalid_argument("write_point_cloud: values has " + std::to_string(values.cols()) +
+                                " columns but " + std::to_string(columns.size()) +
+                                " columns are described");
+  }
+  if (columns.empty()) throw std::invalid_argument("write_point_cloud: no columns to write");
+  for (std::size_t column = 0; column < columns.size(); ++column) {
+    const std::string& name = columns[column].name;
+    const bool clean = !name.empty() && std::none_of(name.begin(), name.end(), [](char c) {
+      return std::isspace(static_cast<unsigned char>(c)) ||
+             std::iscntrl(static_cast<unsigned char>(c)) || c == ',' || c == '"';
+    });
+    if (!clean) {
+      throw std::invalid_argument("write_point_cloud: column name '" + name +
+                                  "' is empty or holds a blank, comma or quote");
+    }
+    for (std::size_t other = 0; other < column; ++other) {
+      if (columns[other].name == name) {
+        throw std::invalid_argument("write_point_cloud: duplicate column name '" + name + "'");
+      }
+    }
+    if (!columns[column].integer) continue;
+    const auto index = static_cast<Eigen::Index>(column);
+    for (Eigen::Index row = 0; row < values.rows(); ++row) {
+      const double value = values(row, index);
+      const bool whole_int32 = value >= std::numeric_limits<std::int32_t>::min() &&
+                               value <= std::numeric_limits<std::int32_t>::max() &&
+                               std::floor(value) == value;
+      if (!whole_int32) {
+        char text[32];
+        *format_double(text, text + sizeof(text) - 1, value) = '\0';
+        throw std::invalid_argument("write_point_cloud: integer column '" + name + "' holds " +
+                                    text + " at row " + std::to_string(row) +
+                                    " (0-based), not a whole int32");
+      }
+    }
+  }
+}
+
+void write_ply_header(ChunkedWriter& writer, const std::vector<OutputColumn>& columns,
+                      Eigen::Index row_count, bool ascii) {
+  std::string header = "ply\nformat ";
+  header += ascii ? "ascii 1.0\n" : "binary_little_endian 1.0\n";
+  header += "comment written by vcm\nelement vertex " + std::to_string(row_count) + "\n";
+  for (const OutputColumn& column : columns) {
+    header += std::string("property ") + (column.integer ? "int " : "double ") + column.name + "\n";
+  }
+  header += "end_header\n";
+  writer.append(header);
+}
+
+void write_binary_rows(ChunkedWriter& writer, const std::vector<OutputColumn>& columns,
+                       const Eigen::Ref<const Eigen::MatrixXd>& values) {
+  const std::size_t row_bytes = 8 * columns.size();
+  for (Eigen::Index row = 0; row < values.rows(); ++row) {
+    char* const start = writer.room(row_bytes);
+    char* position = start;
+    for (std::size_t column = 0; column < columns.size(); ++column) {
+      const double value = values(row, static_cast<Eigen::Index>(column));
+      position = columns[column].integer
+                     ? store_little_endian(position, static_cast<std::int32_t>(value))
+                     : store_little_endian(position, value);
+    }
+    writer.advance(static_cast<std::size_t>(position - start));
+  }
+}
+
+/// One text line per row, values separated by separator (' ' for PLY, ',' for CSV).
+void write_text_rows(ChunkedWriter& writer, const std::vector<OutputColumn>& columns,
+                     const Eigen::Ref<const Eigen::MatrixXd>& values, char separator) {
+  constexpr std::size_t max_value_chars = 32;  // "-2.2250738585072014e-308" is 24
+  const std::size_t row_chars = (max_value_chars + 1) * columns.size() + 1;
+  for (Eigen::Index row = 0; row < values.rows(); ++row) {
+    char* const start = writer.room(row_chars);
+    char* position = start;
+    for (std::size_t column = 0; column < columns.size(); ++column) {
+      if (column > 0) *position++ = separator;
+      const double value = values(row, static_cast<Eigen::Index>(column));
+      char* const end = position + max_value_chars;
+      position = columns[column].integer ? format_integer(position, end, value)
+                                         : format_double(position, end, value);
+    }
+    *position++ = '\n';
+    writer.advance(static_cast<std::size_t>(position - start));
+  }
+}
+
+}  // namespace
+
+void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
+                       const Eigen::Ref<const Eigen::MatrixXd>& values,
+                       const WriteOptions& options) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  OutputFormat format = OutputFormat::Ply;
+  if (extension == ".csv") {
+    format = OutputFormat::Csv;
+  } else if (extension != ".ply") {
+    throw OutputError(path + ": cannot write " +
+                      (extension.empty() ? std::string("a file without extension")
+                                         : "format '" + extension + "'") +
+                      " (accepted output extensions: .ply, .csv)");
+  }
+  check_arguments(columns, values);
+
+  TemporaryOutput output(path);
+  ChunkedWriter writer(output);
+  if (format == OutputFormat::Csv) {
+    std::string header;
+    for (const OutputColumn& column : columns) header += (header.empty() ? "" : ",") + column.name;
+    writer.append(header + "\n");
+    write_text_rows(writer, columns, values, ',');
+  } else {
+    write_ply_header(writer, columns, values.rows(), options.ascii);
+    if (options.ascii) {
+      write_text_rows(writer, columns, values, ' ');
+    } else {
+      write_binary_rows(writer, columns, values);
+    }
+  }
+  writer.flush();
+  output.commit();
+}
+
+}  // namespace vcm
