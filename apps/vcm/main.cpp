@@ -2,6 +2,8 @@
 // (conventions.md: 0 success · 1 usage error · 2 unreadable or invalid input · 3 output cannot be
 // written · 4 internal error; one line on stderr says what and where).
 #include "estimate_command.h"
+#include "evaluate_command.h"
+#include "sample_command.h"
 #include "vcm/errors.h"
 
 #include <CLI/CLI.hpp>
@@ -14,6 +16,8 @@ int main(int argc, char** argv) {
   CLI::App app{"vcm: normals, curvature and sharp features of point clouds with the Voronoi covariance measure"};
   app.require_subcommand(1);
   const auto run_estimate = vcm::cli::add_estimate_command(app);
+  const auto run_sample = vcm::cli::add_sample_command(app);
+  const auto run_evaluate = vcm::cli::add_evaluate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -24,6 +28,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("estimate")) return run_estimate();
+    if (app.got_subcommand("sample")) return run_sample();
+    if (app.got_subcommand("evaluate")) return run_evaluate();
     return 1;
   } catch (const std::invalid_argument& error) {
     std::fprintf(stderr, "vcm: %s\n", error.what());
