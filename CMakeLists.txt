@@ -15,13 +15,15 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+find_package(CGAL REQUIRED)  # header-only (Debian 12: libcgal-dev 5.5); delaunay_neighbors
+include(CGAL_TBB_support)    # CGAL::TBB_support: CGAL_LINKED_WITH_TBB, parallel triangulation
 
 # The library: one folder per stage under src/, public headers under include/vcm/.
 file(GLOB VCM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp)
 add_library(vcm ${VCM_SOURCES})
 target_include_directories(vcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${NANOFLANN_INCLUDE_DIR})
-target_link_libraries(vcm PUBLIC Eigen3::Eigen PRIVATE TBB::tbb)
+target_link_libraries(vcm PUBLIC Eigen3::Eigen PRIVATE TBB::tbb CGAL::CGAL CGAL::TBB_support)
 target_compile_options(vcm PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(vcm PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

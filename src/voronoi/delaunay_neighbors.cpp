@@ -1,0 +1,367 @@
+// src/voronoi/delaunay_neighbors.cpp — see include/vcm/voronoi/delaunay_neighbors.h.
+//
+// Steps: (1) group bit-identical rows by a lexicographic sort; (2) triangulate the representatives
+// with CGAL (parallel insertion with a spatial lock grid when more than one thread runs);
+// (3) count every vertex's neighbours from the cells (Euler), then walk the stars in parallel and
+// write each list straight to its row; (4) copy the lists of duplicated sites to their copies.
+#include "vcm/voronoi/delaunay_neighbors.h"
+
+#include "common/parallel.h"
+#include "common/validate.h"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_data_structure_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <iterator>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace vcm {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<Eigen::Index, Kernel>;  // info = row
+using CellBase = CGAL::Delaunay_triangulation_cell_base_3<Kernel>;
+#ifdef CGAL_LINKED_WITH_TBB
+using ConcurrencyTag = CGAL::Parallel_tag;
+#else
+using ConcurrencyTag = CGAL::Sequential_tag;
+#endif
+using Tds = CGAL::Triangulation_data_structure_3<VertexBase, CellBase, ConcurrencyTag>;
+using Delaunay = CGAL::Delaunay_triangulation_3<Kernel, Tds>;
+using VertexHandle = Delaunay::Vertex_handle;
+using CellHandle = Delaunay::Cell_handle;
+
+constexpr int kLockGridCellsPerAxis = 50;  // CGAL's examples use 50; 125k locks for any cloud size
+
+// Step 1 output: the sites, one per group of rows with equal coordinates.
+struct Sites {
+  std::vector<Eigen::Index> site_of;          // #P: smallest row of the group
+  std::vector<int> copy_count;                // #P: size of the group
+  std::vector<Eigen::Index> representatives;  // the smallest row of each group, in sorted order
+  bool has_copies = false;
+};
+
+// Lexicographic order of the rows by (x, y, z), ties by row. Sorting (x, row) pairs first keeps
+// the comparisons in contiguous memory; the rare runs of equal x are then ordered by (y, z, row).
+std::vector<Eigen::Index> lexicographic_order(const Points& points) {
+  std::vector<std::pair<double, Eigen::Index>> keyed(static_cast<std::size_t>(points.rows()));
+  for (Eigen::Index i = 0; i < points.rows(); ++i) keyed[static_cast<std::size_t>(i)] = {points(i, 0), i};
+  tbb::parallel_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first || (!(b.first < a.first) && a.second < b.second);
+  });
+  std::vector<Eigen::Index> order(keyed.size());
+  for (std::size_t k = 0; k < keyed.size(); ++k) order[k] = keyed[k].second;
+  for (std::size_t begin = 0; begin < keyed.size();) {
+    std::size_t end = begin + 1;
+    while (end < keyed.size() && keyed[end].first == keyed[begin].first) ++end;  // == : -0.0 and 0.0 tie
+    if (end - begin > 1)
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(end),
+                [&](Eigen::Index a, Eigen::Index b) {
+                  if (points(a, 1) != points(b, 1)) return points(a, 1) < points(b, 1);
+                  if (points(a, 2) != points(b, 2)) return points(a, 2) < points(b, 2);
+                  return a < b;
+                });
+    begin = end;
+  }
+  return order;
+}
+
+Sites group_duplicates(const Points& points) {
+  const std::vector<Eigen::Index> order = lexicographic_order(points);
+  Sites sites;
+  sites.site_of.resize(order.size());
+  sites.copy_count.resize(order.size());
+  sites.representatives.reserve(order.size());
+  for (std::size_t begin = 0; begin < order.size();) {
+    std::size_t end = begin + 1;
+    while (end < order.size() && points.row(order[end]) == points.row(order[begin])) ++end;
+    const Eigen::Index representative = order[begin];  // the smallest row: ties were ordered by row
+    sites.representatives.push_back(representative);
+    for (std::size_t k = begin; k < end; ++k) {
+      sites.site_of[static_cast<std::size_t>(order[k])] = representative;
+      sites.copy_count[static_cast<std::size_t>(order[k])] = static_cast<int>(end - begin);
+    }
+    sites.has_copies = sites.has_copies || end - begin > 1;
+    begin = end;
+  }
+  return sites;
+}
+
+#ifdef CGAL_LINKED_WITH_TBB
+// The lock grid needs a box of positive, finite extent on every axis (CGAL divides by it): a flat
+// axis gets the largest extent, and an unusable box (single point, overflow) disables the grid.
+std::unique_ptr<Delaunay::Lock_data_structure> make_lock_grid(const Points& points) {
+  if (points.rows() == 0) return nullptr;
+  const Eigen::RowVector3d low = points.colwise().minCoeff();
+  const Eigen::RowVector3d high = points.colwise().maxCoeff();
+  const double largest = (high - low).maxCoeff();
+  if (!(largest > 0.0) || !std::isfinite(largest)) return nullptr;
+  Eigen::RowVector3d box_low = low, box_high = high;
+  for (int k = 0; k < 3; ++k) {
+    if (high[k] - low[k] < 1e-3 * largest) {
+      const double center = 0.5 * (low[k] + high[k]);
+      box_low[k] = center - 0.5 * largest;
+      box_high[k] = center + 0.5 * largest;
+    }
+  }
+  return std::make_unique<Delaunay::Lock_data_structure>(
+      CGAL::Bbox_3(box_low[0], box_low[1], box_low[2], box_high[0], box_high[1], box_high[2]),
+      kLockGridCellsPerAxis);
+}
+#endif
+
+// Per-thread scratch of the star walk: the vertices met around the current site in discovery
+// order, each with a cell that contains the edge (site, vertex), and an open-addressing index over
+// their addresses. Slots are invalidated by bumping a stamp, so clear() costs nothing.
+class StarScratch {
+ public:
+  struct Entry {
+    VertexHandle vertex;
+    CellHandle cell;
+  };
+
+  void clear() {
+    found_.clear();
+    if (++stamp_ == 0) {  // wrapped around: forget every slot for real
+      std::fill(slots_.begin(), slots_.end(), Slot{});
+      stamp_ = 1;
+    }
+  }
+
+  // True if vertex was new (and is now recorded with cell).
+  bool insert(VertexHandle vertex, CellHandle cell) {
+    if (2 * (found_.size() + 1) > slots_.size()) grow();
+    if (!place(&*vertex)) return false;
+    found_.push_back({vertex, cell});
+    return true;
+  }
+
+  std::size_t size() const { return found_.size(); }
+  Entry operator[](std::size_t k) const { return found_[k]; }
+
+ private:
+  struct Slot {
+    const void* key = nullptr;
+    std::uint32_t stamp = 0;
+  };
+
+  // True if key was not there yet (and is now).
+  bool place(const void* key) {
+    const std::size_t mask = slots_.size() - 1;
+    // Fibonacci hashing: the top bits of the product mix every bit of the address.
+    std::size_t index = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(key) * 0x9E3779B97F4A7C15ull >> shift_);
+    for (;; index = (index + 1) & mask) {
+      Slot& slot = slots_[index];
+      if (slot.stamp != stamp_) {
+        slot = {key, stamp_};
+        return true;
+      }
+      if (slot.key == key) return false;
+    }
+  }
+
+  void grow() {
+    slots_.assign(2 * slots_.size(), Slot{});
+    --shift_;
+    stamp_ = 1;
+    for (const Entry& entry : found_) place(&*entry.vertex);
+  }
+
+  std::vector<Slot> slots_ = std::vector<Slot>(128);
+  int shift_ = 64 - 7;  // 2^7 = 128 slots
+  std::vector<Entry> found_;
+  std::uint32_t stamp_ = 1;
+};
+
+// Step 3, dimension 3: the neighbours of v are the vertices of its link (a triangulated sphere
+// through the infinite vertex when v is on the hull). Breadth-first over the link: for each
+// neighbour w found, turn around the edge (v, w) and collect the other vertices of those cells.
+// Only neighbor()/vertex() reads, so many threads may walk at once (CGAL's adjacent_vertices marks
+// cells and vertices and is not thread safe). The link minus the infinite vertex stays connected,
+// so edges to the infinite vertex need not be turned around.
+void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& scratch,
+                   std::vector<Eigen::Index>& neighbors) {
+  scratch.clear();
+  const CellHandle first = v->cell();
+  const int v_in_first = first->index(v);
+  for (int j = 0; j < 4; ++j)
+    if (j != v_in_first) scratch.insert(first->vertex(j), first);
+  for (std::size_t head = 0; head < scratch.size(); ++head) {
+    const auto [w, start] = scratch[head];
+    if (triangulation.is_infinite(w)) continue;
+    Delaunay::Cell_circulator around = triangulation.incident_cells(start, start->index(v), start->index(w));
+    const Delaunay::Cell_circulator done = around;
+    do {
+      const CellHandle cell = around;
+      for (int j = 0; j < 4; ++j) {
+        const VertexHandle x = cell->vertex(j);
+        if (x == v || x == w || !scratch.insert(x, cell)) continue;
+        // The walk is bound by memory latency (cells are scattered in memory): start loading the
+        // two cells that the turn around (v, x) will visit next from here, and x itself.
+        // Measured: about 15% off the walk on 200k points.
+        const int v_in_cell = cell->index(v);
+        for (int k = 0; k < 4; ++k)
+          if (k != v_in_cell && k != j) __builtin_prefetch(&*cell->neighbor(k));
+        __builtin_prefetch(&*x);
+      }
+    } while (++around != done);
+  }
+  for (std::size_t k = 0; k < scratch.size(); ++k) {
+    const VertexHandle w = scratch[k].vertex;
+    if (!triangulation.is_infinite(w)) neighbors.push_back(w->info());
+  }
+}
+
+// Step 3, dimension <= 2: CGAL's thread-safe adjacency (face circulator in dimension 2, the two
+// ends in dimension 1, nothing but the infinite vertex in dimension 0).
+void finite_star_low_dimension(const Delaunay& triangulation, VertexHandle v,
+                               std::vector<VertexHandle>& adjacent, std::vector<Eigen::Index>& neighbors) {
+  adjacent.clear();
+  triangulation.adjacent_vertices_threadsafe(v, std::back_inserter(adjacent));
+  for (const VertexHandle w : adjacent)
+    if (!triangulation.is_infinite(w)) neighbors.push_back(w->info());
+}
+
+// Step 3a: the number of finite neighbours of every vertex, from one pass over the cells. The
+// link of a vertex in a triangulation of dimension d (infinite cells included) is a (d−1)-sphere
+// triangulated by its c incident cells: d = 1 and d = 2 give c link vertices; d = 3 gives, by
+// Euler's formula V − E + F = 2 with F = c and 2E = 3F, V = 2 + c/2. A vertex of an infinite cell
+// has the infinite vertex among those and one finite neighbour fewer. Indexed by row.
+std::vector<std::uint32_t> finite_degrees(const Delaunay& triangulation, std::size_t row_count) {
+  std::vector<std::uint32_t> incident(row_count, 0);
+  std::vector<std::uint8_t> on_hull(row_count, 0);
+  const int dimension = triangulation.dimension();
+  if (dimension < 1) return incident;
+  const Tds& tds = triangulation.tds();
+  for (auto cell = tds.raw_cells_begin(); cell != tds.raw_cells_end(); ++cell) {
+    bool infinite = false;
+    for (int j = 0; j <= dimension; ++j) infinite = infinite || triangulation.is_infinite(cell->vertex(j));
+    for (int j = 0; j <= dimension; ++j) {
+      const VertexHandle v = cell->vertex(j);
+      if (triangulation.is_infinite(v)) continue;
+      const auto row = static_cast<std::size_t>(v->info());
+      ++incident[row];
+      on_hull[row] |= static_cast<std::uint8_t>(infinite);
+    }
+  }
+  for (std::size_t row = 0; row < row_count; ++row) {
+    if (incident[row] == 0) continue;  // not a vertex (a copy) or dimension 0
+    const std::uint32_t link_size = dimension == 3 ? 2 + incident[row] / 2 : incident[row];
+    incident[row] = link_size - on_hull[row];
+  }
+  return incident;
+}
+
+}  // namespace
+
+DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options) {
+  detail::validate_points(points, 0);
+  detail::check_threads(options.threads);
+  const int concurrency = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
+  const std::size_t row_count = static_cast<std::size_t>(points.rows());
+
+  DelaunayNeighbors result;
+  tbb::task_arena arena(concurrency);
+  arena.execute([&] {
+    // (1) One site per group of equal rows.
+    Sites sites = group_duplicates(points);
+    const std::size_t site_count = sites.representatives.size();
+
+    // (2) Range insertion of (point, row) pairs: CGAL spatially sorts them, then inserts the first
+    // ones (until dimension 3) sequentially and the rest in parallel under the lock grid.
+#ifdef CGAL_LINKED_WITH_TBB
+    const std::unique_ptr<Delaunay::Lock_data_structure> lock_grid =
+        concurrency > 1 ? make_lock_grid(points) : nullptr;
+    Delaunay triangulation(Kernel(), lock_grid.get());  // no lock grid: sequential insertion
+#else
+    Delaunay triangulation;
+#endif
+    {
+      std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input;
+      input.reserve(site_count);
+      for (const Eigen::Index row : sites.representatives)
+        input.emplace_back(Kernel::Point_3(points(row, 0), points(row, 1), points(row, 2)), row);
+      sites.representatives = {};
+      triangulation.insert(input.begin(), input.end());
+    }
+    if (triangulation.number_of_vertices() != site_count)
+      throw std::logic_error("delaunay_neighbors: CGAL kept " + std::to_string(triangulation.number_of_vertices()) +
+                             " of " + std::to_string(site_count) + " distinct sites");
+
+    // (3a) Degrees give the offsets, so lists go straight to their rows.
+    const std::vector<std::uint32_t> degree = finite_degrees(triangulation, row_count);
+    result.offsets.resize(row_count + 1);
+    result.offsets[0] = 0;
+    for (std::size_t i = 0; i < row_count; ++i)
+      result.offsets[i + 1] = result.offsets[i] + degree[static_cast<std::size_t>(sites.site_of[i])];
+    result.indices.resize(result.offsets[row_count]);
+
+    // (3b) Star of every vertex, in storage order (close to CGAL's spatially sorted insertion order).
+    std::vector<VertexHandle> vertices;
+    vertices.reserve(site_count);
+    for (auto it = triangulation.finite_vertices_begin(); it != triangulation.finite_vertices_end(); ++it)
+      vertices.push_back(it);
+    const bool full_dimension = triangulation.dimension() == 3;
+    tbb::enumerable_thread_specific<StarScratch> star_scratch;
+    tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent_scratch;
+    tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list_scratch;
+    std::atomic<bool> degree_mismatch{false};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 512),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        StarScratch& scratch = star_scratch.local();
+                        std::vector<VertexHandle>& adjacent = adjacent_scratch.local();
+                        std::vector<Eigen::Index>& list = list_scratch.local();
+                        for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                          list.clear();
+                          if (full_dimension)
+                            finite_star_3(triangulation, vertices[k], scratch, list);
+                          else
+                            finite_star_low_dimension(triangulation, vertices[k], adjacent, list);
+                          const auto row = static_cast<std::size_t>(vertices[k]->info());
+                          if (list.size() != degree[row]) {
+                            degree_mismatch = true;
+                            continue;
+                          }
+                          std::sort(list.begin(), list.end());
+                          std::copy(list.begin(), list.end(),
+                                    result.indices.begin() + static_cast<std::ptrdiff_t>(result.offsets[row]));
+                        }
+                      });
+    if (degree_mismatch)
+      throw std::logic_error("delaunay_neighbors: a star walk disagrees with the cell count (invalid triangulation)");
+
+    // (4) Copies receive a copy of their representative's list.
+    if (sites.has_copies)
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, row_count, 4096),
+                        [&](const tbb::blocked_range<std::size_t>& range) {
+                          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                            const auto site = static_cast<std::size_t>(sites.site_of[i]);
+                            if (site == i) continue;
+                            const auto source = result.indices.begin() + static_cast<std::ptrdiff_t>(result.offsets[site]);
+                            std::copy(source, source + static_cast<std::ptrdiff_t>(degree[site]),
+                                      result.indices.begin() + static_cast<std::ptrdiff_t>(result.offsets[i]));
+                          }
+                        });
+    result.site_of = std::move(sites.site_of);
+    result.copy_count = std::move(sites.copy_count);
+  });
+  return result;
+}
+
+}  // namespace vcm
