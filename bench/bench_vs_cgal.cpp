@@ -172,10 +172,11 @@ struct PipelineResult {
 
 /// (a) vcm: compute_vcm → convolve (ball) → analyze. Returns the normals in `normals`.
 PipelineResult run_vcm(const vcm::Points& points, const RadiusPair& radii, int threads,
-                       bool peak_resettable, vcm::Points& normals) {
+                       vcm::CellMethod cell_method, bool peak_resettable, vcm::Points& normals) {
   PipelineResult pipeline{"vcm", {}};
   vcm::VoronoiCovarianceOptions covariance_options;
   covariance_options.threads = threads;
+  covariance_options.cell_method = cell_method;
   vcm::ConvolveOptions convolve_options;
   convolve_options.kernel = vcm::Kernel::Ball;
   convolve_options.threads = threads;
@@ -346,11 +347,20 @@ int main(int argc, char** argv) {
                  "run CGAL only for N <= this (CGAL takes ~300 s at 1M points); default: always");
   app.add_option("--threads", threads, "vcm threads, 0 = all cores (CGAL is sequential)")
       ->capture_default_str();
+  std::string cell_method_name = "delaunay";
+  app.add_option("--cell-method", cell_method_name,
+                 "how vcm finds each cell: delaunay (global CGAL triangulation) or certified "
+                 "(nearest-neighbour certificate)")
+      ->check(CLI::IsMember({"delaunay", "certified"}))
+      ->capture_default_str();
   app.add_option("--seed", seed, "seed of sample_icosahedron")->capture_default_str();
   app.add_option("--noise", noise, "radius of the ball noise added to each point (§7.3.1)")
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
+  const vcm::CellMethod cell_method =
+      cell_method_name == "certified" ? vcm::CellMethod::Certified : vcm::CellMethod::Delaunay;
+  std::printf("vcm cell method: %s\n", cell_method_name.c_str());
   std::vector<RadiusPair> pairs;
   try {
     pairs = parse_pairs(pairs_text);
@@ -408,7 +418,7 @@ int main(int argc, char** argv) {
       std::printf("\n== N = %zu points, R = %g, r = %g ==\n", point_count, radii.offset_radius,
                   radii.convolution_radius);
       vcm::Points vcm_normals, cgal_normals;
-      PipelineResult vcm_run = run_vcm(points, radii, threads, peak_resettable, vcm_normals);
+      PipelineResult vcm_run = run_vcm(points, radii, threads, cell_method, peak_resettable, vcm_normals);
       std::optional<PipelineResult> cgal_run;
       if (run_cgal_here) cgal_run = run_cgal(cgal_points, radii, peak_resettable, cgal_normals);
 

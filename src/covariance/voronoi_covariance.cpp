@@ -5,16 +5,55 @@
 #include "common/validate.h"
 #include "vcm/covariance/cell_second_moment.h"
 #include "vcm/spatial/kd_tree.h"
+#include "vcm/voronoi/delaunay_neighbors.h"
 #include "vcm/voronoi/voronoi_cell.h"
 
+#include <algorithm>
+
 namespace vcm {
+
+namespace {
+
+// Clips the cube [−R,R]³ around p by the bisectors of the given neighbours, nearest first (fewer
+// intermediate vertices). Bisectors at distance ≥ √3·R miss the cube.
+void clip_by_neighbors(const Points& points, Eigen::Index site, const Eigen::Index* first,
+                       const Eigen::Index* last, double offset_radius, ConvexCell& cell) {
+  thread_local std::vector<std::pair<double, Eigen::Vector3d>> by_distance;
+  by_distance.clear();
+  const Eigen::Vector3d p = points.row(site).transpose();
+  const double squared_reach = 12.0 * offset_radius * offset_radius;
+  for (const Eigen::Index* neighbor = first; neighbor != last; ++neighbor) {
+    const Eigen::Vector3d q = points.row(*neighbor).transpose() - p;
+    const double squared = q.squaredNorm();
+    if (squared < squared_reach) by_distance.emplace_back(squared, q);
+  }
+  std::sort(by_distance.begin(), by_distance.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  cell.reset_to_cube(offset_radius);
+  const double tolerance = 1e-12 * offset_radius;
+  for (const auto& [squared, q] : by_distance) cell.clip(q, 0.5 * squared, tolerance);
+}
+
+}  // namespace
 
 CovarianceList compute_vcm(const Points& points, double offset_radius,
                            const VoronoiCovarianceOptions& options) {
   detail::validate_points(points);
   detail::validate_positive(offset_radius, "offset_radius");
-  const KdTree tree(points);
   CovarianceList result(static_cast<std::size_t>(points.rows()));
+  if (options.cell_method == CellMethod::Delaunay) {
+    const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = options.threads});
+    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+      thread_local ConvexCell cell;
+      const Eigen::Index site = neighbors.site_of[i];
+      clip_by_neighbors(points, site, neighbors.indices.data() + neighbors.offsets[i],
+                        neighbors.indices.data() + neighbors.offsets[i + 1], offset_radius, cell);
+      // eq. 2.1, cell centred at p; bit-identical copies share one cell, each gets an equal share.
+      result[i] = cell_second_moment(cell, offset_radius) / neighbors.copy_count[i];
+    });
+    return result;
+  }
+  const KdTree tree(points);
   detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
     thread_local ConvexCell cell;
     const VoronoiCellReport report = voronoi_cell(tree, static_cast<Eigen::Index>(i), offset_radius, cell);

@@ -30,8 +30,8 @@ void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::V
   centroid /= static_cast<double>(points.size());
   const Eigen::Vector3d axis_u = (points.front() - centroid).normalized();
   const Eigen::Vector3d axis_v = normal.cross(axis_u);
-  std::vector<std::pair<double, Eigen::Vector3d>> by_angle;
-  by_angle.reserve(points.size());
+  thread_local std::vector<std::pair<double, Eigen::Vector3d>> by_angle;
+  by_angle.clear();
   for (const Eigen::Vector3d& point : points) {
     const Eigen::Vector3d offset = point - centroid;
     by_angle.emplace_back(std::atan2(offset.dot(axis_v), offset.dot(axis_u)), point);
@@ -43,12 +43,27 @@ void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::V
 
 }  // namespace
 
+std::vector<Eigen::Vector3d> ConvexCell::take_spare_polygon() {
+  if (spare_polygons_.empty()) return {};
+  std::vector<Eigen::Vector3d> polygon = std::move(spare_polygons_.back());
+  spare_polygons_.pop_back();
+  polygon.clear();
+  return polygon;
+}
+
+void ConvexCell::recycle_faces_from(std::size_t first) {
+  for (std::size_t f = first; f < faces_.size(); ++f) spare_polygons_.push_back(std::move(faces_[f].polygon));
+  faces_.resize(first);
+}
+
 void ConvexCell::reset_to_cube(double half_side) {
-  faces_.clear();
+  recycle_faces_from(0);
   const double s = half_side;
   // Each face listed counter-clockwise seen from outside.
   const auto add = [&](const Eigen::Vector3d& normal, std::initializer_list<Eigen::Vector3d> loop) {
-    faces_.push_back(CellFace{normal, s, std::vector<Eigen::Vector3d>(loop)});
+    std::vector<Eigen::Vector3d> polygon = take_spare_polygon();
+    polygon.assign(loop);
+    faces_.push_back(CellFace{normal, s, std::move(polygon)});
   };
   using V = Eigen::Vector3d;
   add(V(1, 0, 0), {V(s, -s, -s), V(s, s, -s), V(s, s, s), V(s, -s, s)});
@@ -117,11 +132,13 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
       ++kept;
     }
   }
-  faces_.resize(kept);
+  recycle_faces_from(kept);
 
   if (cut_points_.size() >= 3) {
     sort_counter_clockwise(cut_points_, unit_normal);
-    faces_.push_back(CellFace{unit_normal, unit_offset, cut_points_});
+    std::vector<Eigen::Vector3d> polygon = take_spare_polygon();
+    polygon.assign(cut_points_.begin(), cut_points_.end());
+    faces_.push_back(CellFace{unit_normal, unit_offset, std::move(polygon)});
   }
   return true;
 }

@@ -5,9 +5,11 @@
 #include "support/reference_vcm.h"
 #include "support/shapes.h"
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace vcm {
 namespace {
@@ -80,9 +82,13 @@ TEST(VoronoiCovariance, PlanarGridPointIsPrismBallMoment) {
   EXPECT_LT(relative_error(vcm[centre], expected), 1e-10);
 }
 
+constexpr CellMethod kMethods[] = {CellMethod::Delaunay, CellMethod::Certified};
+
 void expect_matches_reference(const Points& points, double R, const char* label) {
   SCOPED_TRACE(label);
-  const CovarianceList vcm = compute_vcm(points, R);
+  for (const CellMethod method : kMethods) {
+  SCOPED_TRACE(method == CellMethod::Delaunay ? "delaunay" : "certified");
+  const CovarianceList vcm = compute_vcm(points, R, {.cell_method = method});
   double worst = 0.0;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     const Covariance reference = testing::reference_vcm(points, i, R);
@@ -90,7 +96,9 @@ void expect_matches_reference(const Points& points, double R, const char* label)
     worst = std::max(worst, error);
     EXPECT_LT(error, 1e-6) << "point " << i;
   }
-  ::testing::Test::RecordProperty(std::string("worst_relative_error_") + label, std::to_string(worst));
+  std::printf("[reference] %-18s %-9s worst relative error %.2e over %lld points\n", label,
+              method == CellMethod::Delaunay ? "delaunay" : "certified", worst, static_cast<long long>(points.rows()));
+  }
 }
 
 TEST(VoronoiCovariance, MatchesReferenceInCube) {
@@ -107,7 +115,8 @@ TEST(VoronoiCovariance, MatchesReferenceOnCubeSurfaceWithDuplicates) {
   Points points = testing::cube_surface_points(70, 1.0, 13);
   Points with_copies(points.rows() + 5, 3);
   with_copies << points, points.topRows(5);
-  const CovarianceList vcm = compute_vcm(with_copies, 0.8);
+  for (const CellMethod method : kMethods) {
+  const CovarianceList vcm = compute_vcm(with_copies, 0.8, {.cell_method = method});
   for (Eigen::Index i = 0; i < with_copies.rows(); ++i) {
     SCOPED_TRACE(i);
     // A site given twice: the reference (copies removed) splits equally between the two copies.
@@ -115,15 +124,34 @@ TEST(VoronoiCovariance, MatchesReferenceOnCubeSurfaceWithDuplicates) {
     const Covariance reference = testing::reference_vcm(with_copies, i, 0.8) / copies;
     EXPECT_LT(relative_error(vcm[i], reference), 1e-6);
   }
+  }
+}
+
+// The two cell constructions are independent (global triangulation vs. local certificate) and
+// must give the same cells, here on clouds too large for the slow reference.
+TEST(VoronoiCovariance, DelaunayAndCertifiedCellsAgree) {
+  const Points clouds[] = {testing::sphere_points(3000, 1.0, 31), testing::cube_surface_points(3000, 1.0, 32),
+                           testing::cube_volume_points(2000, 1.0, 33), testing::planar_grid(41, 0.02)};
+  for (const Points& points : clouds) {
+    for (const double R : {0.05, 0.3, 3.0}) {
+      SCOPED_TRACE(R);
+      const CovarianceList delaunay = compute_vcm(points, R, {.cell_method = CellMethod::Delaunay});
+      const CovarianceList certified = compute_vcm(points, R, {.cell_method = CellMethod::Certified});
+      for (std::size_t i = 0; i < delaunay.size(); ++i)
+        ASSERT_LT(relative_error(delaunay[i], certified[i]), 1e-9) << i;
+    }
+  }
 }
 
 TEST(VoronoiCovariance, TranslationFarFromOriginChangesNothing) {
   const Points points = testing::sphere_points(400, 1.0, 21);
   Points far = points;
   far.rowwise() += Eigen::RowVector3d(1e6, -2e6, 3e6);
-  const CovarianceList near_vcm = compute_vcm(points, 0.4);
-  const CovarianceList far_vcm = compute_vcm(far, 0.4);
-  for (std::size_t i = 0; i < near_vcm.size(); ++i) EXPECT_LT(relative_error(far_vcm[i], near_vcm[i]), 1e-6) << i;
+  for (const CellMethod method : kMethods) {
+    const CovarianceList near_vcm = compute_vcm(points, 0.4, {.cell_method = method});
+    const CovarianceList far_vcm = compute_vcm(far, 0.4, {.cell_method = method});
+    for (std::size_t i = 0; i < near_vcm.size(); ++i) EXPECT_LT(relative_error(far_vcm[i], near_vcm[i]), 1e-6) << i;
+  }
 }
 
 TEST(VoronoiCovariance, ThreadCountDoesNotChangeResults) {
@@ -141,6 +169,57 @@ TEST(VoronoiCovariance, RejectsBadParameters) {
   Points bad = points;
   bad(2, 1) = std::nan("");
   EXPECT_THROW((void)compute_vcm(bad, 1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vcm
+
+namespace vcm {
+namespace {
+
+// Degenerate clouds: every matrix finite and PSD, both cell methods agree, and the sum over the
+// cloud never exceeds the union of the balls (≤ #sites · (4π/15) R⁵ in trace terms).
+TEST(VoronoiCovariance, DegenerateCloudsGiveFiniteAgreeingMatrices) {
+  const double R = 0.5;
+  std::vector<std::pair<const char*, Points>> clouds;
+  Points collinear(12, 3);
+  for (int i = 0; i < 12; ++i) collinear.row(i) << 0.1 * i, 0.2 * i, -0.05 * i;
+  clouds.emplace_back("collinear", collinear);
+  Points coplanar = testing::cube_volume_points(60, 1.0, 41);
+  coplanar.col(2).setConstant(0.25);
+  clouds.emplace_back("coplanar", coplanar);
+  Points cospherical(14, 3);  // cube corners and octahedron vertices, all at distance √3 or... scaled to 1
+  int row = 0;
+  for (int sx : {-1, 1})
+    for (int sy : {-1, 1})
+      for (int sz : {-1, 1}) cospherical.row(row++) = Eigen::RowVector3d(sx, sy, sz) / std::sqrt(3.0);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {-1, 1}) {
+      Eigen::RowVector3d v = Eigen::RowVector3d::Zero();
+      v[axis] = sign;
+      cospherical.row(row++) = v;
+    }
+  clouds.emplace_back("cospherical", cospherical);
+  Points copies(6, 3);
+  copies << 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.3, 0, 0, 0.3, 0, 0;
+  clouds.emplace_back("four copies and a pair", copies);
+  for (const auto& [name, points] : clouds) {
+    SCOPED_TRACE(name);
+    const CovarianceList delaunay = compute_vcm(points, R, {.cell_method = CellMethod::Delaunay});
+    const CovarianceList certified = compute_vcm(points, R, {.cell_method = CellMethod::Certified});
+    double total_trace = 0.0;
+    for (std::size_t i = 0; i < delaunay.size(); ++i) {
+      ASSERT_TRUE(delaunay[i].allFinite()) << i;
+      EXPECT_GE(Eigen::SelfAdjointEigenSolver<Covariance>(delaunay[i]).eigenvalues().minCoeff(), -1e-12 * delaunay[i].norm());
+      EXPECT_LT(relative_error(delaunay[i], certified[i]), 1e-9) << i;
+      total_trace += delaunay[i].trace();
+    }
+    EXPECT_LE(total_trace, static_cast<double>(points.rows()) * (4.0 * M_PI / 5.0) * std::pow(R, 5) * (1 + 1e-12));
+  }
+  // Copies split one site: the four copies at the origin share the cell of one point.
+  const CovarianceList shared = compute_vcm(copies, R);
+  EXPECT_LT(relative_error(4.0 * shared[0], testing::reference_vcm(copies, 0, R)), 1e-6);
+  EXPECT_EQ(shared[0], shared[3]);
 }
 
 }  // namespace

@@ -5,18 +5,27 @@
 
 namespace vcm {
 
+/// How each Voronoi cell is found; both give the exact cell (they are compared in the tests).
+enum class CellMethod {
+  Delaunay,   //!< clip by the Delaunay neighbours from one global triangulation (CGAL, parallel)
+  Certified,  //!< clip by nearest samples, then certify every vertex with nearest-neighbour
+              //!< queries (design note §1): no global structure, but each certificate query
+              //!< costs more the larger the empty ball — slow for large R (docs/benchmarks.md)
+};
+
 /// Options of compute_vcm(); the defaults live here and nowhere else.
 struct VoronoiCovarianceOptions {
+  CellMethod cell_method = CellMethod::Delaunay;  //!< chosen by bench/ (docs/benchmarks.md)
   int threads = 0;                      //!< 0 = all cores; results are identical for any count
   ProgressCallback progress = nullptr;  //!< called from the calling thread only
 };
 
 /// Voronoi covariance measure of every point (paper §2.2, eq. 2.1), C = points, R = offset_radius:
 ///   V(p) = ∫ over Vor_C(p) ∩ B(p,R) of (x − p)(x − p)ᵀ dx
-/// Exact: the cell is clipped by bisectors and certified (no sample is closer to any cell vertex
-/// than p), so it is the true cell whatever R is; the ball is integrated in closed form along
-/// radii (docs/method.md §"Exact integration"). Cost per point follows the number of faces of
-/// the cell, not the number of samples within 2R. Work is centred at p in double precision, so
+/// Exact: the cube [−R,R]³ around p is clipped by the bisectors of p's Delaunay neighbours (or
+/// by nearest samples with a certificate, CellMethod::Certified), so it is the true cell whatever
+/// R is; the ball is integrated in closed form along radii (docs/method.md, "Exact integration").
+/// Cost per point follows the number of faces of the cell, not the number of samples within 2R. Work is centred at p in double precision, so
 /// translating the cloud by 1e6 leaves every V(p) unchanged up to the rounding of the input.
 ///
 /// @param[in] points         #P by 3, one row per point, any order, #P >= 4

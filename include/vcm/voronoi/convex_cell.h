@@ -41,7 +41,11 @@ class ConvexCell {
   [[nodiscard]] double max_vertex_norm() const;
 
  private:
+  std::vector<Eigen::Vector3d> take_spare_polygon();
+  void recycle_faces_from(std::size_t first);  // drops faces [first, end), keeping their storage
+
   std::vector<CellFace> faces_;
+  std::vector<std::vector<Eigen::Vector3d>> spare_polygons_;  // storage reused by later faces
   std::vector<Eigen::Vector3d> cut_points_;   // scratch: points on the clipping plane
   std::vector<Eigen::Vector3d> clipped_;      // scratch: one clipped polygon
 };
