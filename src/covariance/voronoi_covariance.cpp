@@ -8,6 +8,8 @@
 #include "vcm/voronoi/delaunay_neighbors.h"
 #include "vcm/voronoi/voronoi_cell.h"
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 
 namespace vcm {
@@ -34,6 +36,14 @@ void clip_by_neighbors(const Points& points, Eigen::Index site, const Eigen::Ind
   for (const auto& [squared, q] : by_distance) cell.clip(q, 0.5 * squared, tolerance);
 }
 
+// CGAL's parallel insertion locks cells of a spatial grid; on two hardware threads its waits cost
+// more than the second thread gives (measured: 200k icosahedron points 5.2 s with one thread,
+// 8.3 s with two; docs/benchmarks.md). It pays from four threads on.
+int delaunay_threads(int requested) {
+  const int available = requested > 0 ? requested : tbb::this_task_arena::max_concurrency();
+  return available >= 4 ? available : 1;
+}
+
 }  // namespace
 
 CovarianceList compute_vcm(const Points& points, double offset_radius,
@@ -42,7 +52,7 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   detail::validate_positive(offset_radius, "offset_radius");
   CovarianceList result(static_cast<std::size_t>(points.rows()));
   if (options.cell_method == CellMethod::Delaunay) {
-    const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = options.threads});
+    const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = delaunay_threads(options.threads)});
     detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
       thread_local ConvexCell cell;
       const Eigen::Index site = neighbors.site_of[i];
