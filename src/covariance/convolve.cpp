@@ -4,6 +4,7 @@
 #include "common/parallel.h"
 #include "common/validate.h"
 #include "spatial/matrix_sum_tree.h"
+#include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 
 #include <stdexcept>
@@ -18,11 +19,13 @@ CovarianceList convolve(const Points& points, const CovarianceList& vcm, double 
                                 std::to_string(points.rows()) + " points");
   detail::validate_points(points, 1);
   CovarianceList result(vcm.size());
+  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   if (options.kernel == Kernel::Knn) {
     if (options.neighbor_count < 1)
       throw std::invalid_argument("neighbor_count (k) must be >= 1, got " + std::to_string(options.neighbor_count));
     const KdTree tree(points);
-    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
+      const std::size_t i = order[k];
       thread_local std::vector<Neighbor> neighbors;
       tree.nearest(points.row(static_cast<Eigen::Index>(i)).transpose(), options.neighbor_count, neighbors);
       Covariance sum = Covariance::Zero();
@@ -34,7 +37,8 @@ CovarianceList convolve(const Points& points, const CovarianceList& vcm, double 
   detail::validate_positive(convolution_radius, "convolution_radius");
   const detail::MatrixSumTree tree(points, vcm);
   const bool ball = options.kernel == Kernel::Ball;
-  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
+    const std::size_t i = order[k];
     const Eigen::Vector3d x = points.row(static_cast<Eigen::Index>(i)).transpose();
     // eq. 2.2: V∗χ_r(x) = Σ_{p ∈ C ∩ B(x,r)} V(p); §4.2: the hat weighs each term by 1 − |x−p|/r.
     result[i] = ball ? tree.ball_sum(x, convolution_radius) : tree.hat_sum(x, convolution_radius);

@@ -3,6 +3,7 @@
 
 #include "common/parallel.h"
 #include "common/validate.h"
+#include "spatial/spatial_order.h"
 #include "vcm/covariance/cell_second_moment.h"
 #include "vcm/spatial/kd_tree.h"
 #include "vcm/voronoi/delaunay_neighbors.h"
@@ -51,10 +52,12 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   detail::validate_points(points);
   detail::validate_positive(offset_radius, "offset_radius");
   CovarianceList result(static_cast<std::size_t>(points.rows()));
+  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   if (options.cell_method == CellMethod::Delaunay) {
     const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = delaunay_threads(options.threads)});
-    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
       thread_local ConvexCell cell;
+      const std::size_t i = order[k];
       const Eigen::Index site = neighbors.site_of[i];
       clip_by_neighbors(points, site, neighbors.indices.data() + neighbors.offsets[i],
                         neighbors.indices.data() + neighbors.offsets[i + 1], offset_radius, cell);
@@ -64,8 +67,9 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
     return result;
   }
   const KdTree tree(points);
-  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t i) {
+  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
     thread_local ConvexCell cell;
+    const std::size_t i = order[k];
     const VoronoiCellReport report = voronoi_cell(tree, static_cast<Eigen::Index>(i), offset_radius, cell);
     // eq. 2.1: V(p) = ∫_{Vor(p) ∩ B(p,R)} (x − p)(x − p)ᵀ dx, with the cell centred at p.
     // Bit-identical copies share one cell; each receives an equal share.
