@@ -12,6 +12,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -20,6 +21,13 @@ namespace vcm {
 namespace {
 
 using detail::throw_input_error;
+
+/// An index for a message: "12", or "1.5" when it is not whole.
+std::string shown(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
 
 /// What the readers collect; checked and turned into a TriangleMesh by finish().
 struct MeshBuilder {
@@ -35,7 +43,7 @@ struct MeshBuilder {
                                         std::to_string(indices.size()));
     for (const double index : indices)
       if (!(index >= 0.0) || index >= static_cast<double>(vertex_count()) || std::floor(index) != index)
-        throw_input_error(file, line, "face index " + std::to_string(index) + " out of range (" +
+        throw_input_error(file, line, "face index " + shown(index) + " out of range (" +
                                           std::to_string(vertex_count()) + " vertices)");
     for (std::size_t i = 1; i + 1 < indices.size(); ++i)
       for (const double index : {indices[0], indices[i], indices[i + 1]})
