@@ -104,7 +104,9 @@ std::int32_t MatrixSumTree::build(std::uint32_t begin, std::uint32_t end) {
   return index;
 }
 
-Covariance MatrixSumTree::ball_sum(const Eigen::Vector3d& center, double radius) const {
+template <class PointWeight>
+Covariance MatrixSumTree::weighted_sum(const Eigen::Vector3d& center, double radius, bool add_whole_nodes,
+                                       PointWeight&& weight_of) const {
   PackedSymmetric total{};
   if (nodes_.empty()) return unpack(total);
   const double squared_radius = radius * radius;
@@ -114,13 +116,14 @@ Covariance MatrixSumTree::ball_sum(const Eigen::Vector3d& center, double radius)
   while (top > 0) {
     const Node& node = nodes_[stack[--top]];
     if (squared_distance_to_box(center, node.box_min, node.box_max) > squared_radius) continue;
-    if (squared_farthest_in_box(center, node.box_min, node.box_max) <= squared_radius) {
+    if (add_whole_nodes && squared_farthest_in_box(center, node.box_min, node.box_max) <= squared_radius) {
       accumulate(total, node.sum);  // eq. 2.2: the whole subtree lies in B(x, r)
       continue;
     }
     if (node.left < 0) {
       for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        if ((positions_[i] - center).squaredNorm() <= squared_radius) accumulate(total, matrices_[i]);
+        const double squared = (positions_[i] - center).squaredNorm();
+        if (squared <= squared_radius) accumulate(total, matrices_[i], weight_of(squared));
       }
       continue;
     }
@@ -130,27 +133,14 @@ Covariance MatrixSumTree::ball_sum(const Eigen::Vector3d& center, double radius)
   return unpack(total);
 }
 
+Covariance MatrixSumTree::ball_sum(const Eigen::Vector3d& center, double radius) const {
+  return weighted_sum(center, radius, true, [](double) { return 1.0; });
+}
+
 Covariance MatrixSumTree::hat_sum(const Eigen::Vector3d& center, double radius) const {
-  PackedSymmetric total{};
-  if (nodes_.empty()) return unpack(total);
-  const double squared_radius = radius * radius;
-  std::array<std::int32_t, 128> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (squared_distance_to_box(center, node.box_min, node.box_max) >= squared_radius) continue;
-    if (node.left < 0) {
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        const double squared = (positions_[i] - center).squaredNorm();
-        if (squared < squared_radius) accumulate(total, matrices_[i], 1.0 - std::sqrt(squared) / radius);
-      }
-      continue;
-    }
-    stack[top++] = node.left;
-    stack[top++] = node.right;
-  }
-  return unpack(total);
+  // The hat's weight is 0 on the sphere |p − x| = r, so including it changes nothing.
+  return weighted_sum(center, radius, false,
+                      [radius](double squared) { return 1.0 - std::sqrt(squared) / radius; });
 }
 
 }  // namespace vcm::detail

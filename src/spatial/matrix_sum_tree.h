@@ -28,7 +28,7 @@ class MatrixSumTree {
   /// Σ V(p) over |p − center| ≤ radius (eq. 2.2).
   [[nodiscard]] Covariance ball_sum(const Eigen::Vector3d& center, double radius) const;
 
-  /// Σ (1 − |p − center|/radius) V(p) over |p − center| < radius (the normalised hat kernel).
+  /// Σ (1 − |p − center|/radius) V(p) over |p − center| ≤ radius (the normalised hat kernel).
   [[nodiscard]] Covariance hat_sum(const Eigen::Vector3d& center, double radius) const;
 
  private:
@@ -39,6 +39,10 @@ class MatrixSumTree {
     std::int32_t left = -1, right = -1;  // children, -1 for a leaf
   };
   std::int32_t build(std::uint32_t begin, std::uint32_t end);
+  // Σ weight_of(|p − x|²) V(p) over |p − x| ≤ r; whole nodes are added (weight 1) when allowed.
+  template <class PointWeight>
+  Covariance weighted_sum(const Eigen::Vector3d& center, double radius, bool add_whole_nodes,
+                          PointWeight&& weight_of) const;
 
   std::vector<Node> nodes_;
   std::vector<Eigen::Vector3d> positions_;   // permuted into tree order
