@@ -78,7 +78,7 @@ void write_ground_truth(const std::string& path, const GroundTruthSample& sample
 }
 
 int run_sample(SampleSettings settings, bool angle_given, bool radius_given, bool torus_given,
-               bool feature_angle_given) {
+               bool feature_angle_given, bool band_options_given) {
   check_output_path("--output", settings.output);
   if (!settings.features.empty()) check_output_path("--features", settings.features);
   const bool mesh = is_mesh_path(settings.shape);
@@ -97,6 +97,8 @@ int run_sample(SampleSettings settings, bool angle_given, bool radius_given, boo
          shape == Shape::FoldedRectangle || shape == Shape::SinCosSurface || shape == Shape::ExpSurface ||
              shape == Shape::CylinderPlanes,
          "folded-rectangle, sincos, exp and cylinder-planes");
+  if (band_options_given && !settings.band)
+    throw std::invalid_argument("--band-count/--band-width need --diagonal-band");
   if (!settings.band) settings.options.band_count = 0;
 
   const GroundTruthSample sample = mesh ? sample_mesh(read_triangle_mesh(settings.shape), settings.count, settings.options)
@@ -173,18 +175,21 @@ std::function<int()> add_sample_command(CLI::App& app) {
                     "Add the oversampled band along the parameter diagonal (§6.2.1; "
                     "folded-rectangle, sincos, exp, cylinder-planes)");
   options.band_count = 50000;
-  command->add_option("--band-count", options.band_count, "Points in the band")->capture_default_str();
-  command->add_option("--band-width", options.band_width, "Width of the band in the unit parameter square")
-      ->capture_default_str();
+  CLI::Option* band_count =
+      command->add_option("--band-count", options.band_count, "Points in the band")->capture_default_str();
+  CLI::Option* band_width =
+      command->add_option("--band-width", options.band_width, "Width of the band in the unit parameter square")
+          ->capture_default_str();
   command->add_option("--features", settings->features,
                       "Also write the dense sampling of the true sharp edges (x y z ex ey ez), .ply or .csv");
   command->add_option("--feature-spacing", settings->feature_spacing,
                       "Spacing of --features (default: bounding-box diagonal / 2000)")
       ->check(non_negative());
   command->add_flag("--ascii", settings->ascii, "Write ASCII PLY instead of binary");
-  return [settings, angle, radius, major, minor, feature_angle] {
+  return [settings, angle, radius, major, minor, feature_angle, band_count, band_width] {
     return run_sample(*settings, angle->count() > 0, radius->count() > 0,
-                      major->count() + minor->count() > 0, feature_angle->count() > 0);
+                      major->count() + minor->count() > 0, feature_angle->count() > 0,
+                      band_count->count() + band_width->count() > 0);
   };
 }
 
