@@ -224,3 +224,33 @@ TEST(VoronoiCovariance, DegenerateCloudsGiveFiniteAgreeingMatrices) {
 
 }  // namespace
 }  // namespace vcm
+
+namespace vcm {
+namespace {
+
+// §3.3: V(p) depends only on the samples within 2R of p, so a tile processed with a 2R halo gives
+// the same matrices as the whole cloud (the cells differ outside B(p,R) only: same integral,
+// another floating-point path). This is what tiled / out-of-core runs rely on.
+TEST(VoronoiCovariance, TileWithTwoRHaloMatchesWholeCloud) {
+  const Points cloud = testing::sphere_points(6000, 1.0, 77);
+  const double R = 0.15;
+  const CovarianceList whole = compute_vcm(cloud, R);
+  std::vector<Eigen::Index> tile, with_halo;
+  for (Eigen::Index i = 0; i < cloud.rows(); ++i) {
+    if (cloud(i, 0) < 0.0) tile.push_back(i);
+    if (cloud(i, 0) < 2.0 * R) with_halo.push_back(i);
+  }
+  Points halo_cloud(static_cast<Eigen::Index>(with_halo.size()), 3);
+  for (std::size_t k = 0; k < with_halo.size(); ++k) halo_cloud.row(static_cast<Eigen::Index>(k)) = cloud.row(with_halo[k]);
+  const CovarianceList local = compute_vcm(halo_cloud, R);
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < with_halo.size(); ++k) {
+    if (cloud(with_halo[k], 0) >= 0.0) continue;  // halo points themselves may differ
+    ASSERT_LT(relative_error(local[k], whole[static_cast<std::size_t>(with_halo[k])]), 1e-10) << with_halo[k];
+    ++checked;
+  }
+  EXPECT_EQ(checked, tile.size());
+}
+
+}  // namespace
+}  // namespace vcm
