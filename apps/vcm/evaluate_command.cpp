@@ -2,6 +2,8 @@
 // figures on stdout, and the same figures as JSON for scripts.
 #include "evaluate_command.h"
 
+#include "output_paths.h"
+
 #include "vcm/errors.h"
 #include "vcm/evaluate/evaluate_estimate.h"
 #include "vcm/io/read_point_cloud.h"
@@ -24,16 +26,6 @@ struct EvaluateSettings {
   std::string estimate, ground_truth, features, json;
   EvaluateOptions options;
 };
-
-// Fail before the computation: the JSON goes into an existing, writable folder.
-void check_json_path(const std::string& output) {
-  std::filesystem::path folder = std::filesystem::path(output).parent_path();
-  if (folder.empty()) folder = ".";
-  if (!std::filesystem::is_directory(folder))
-    throw OutputError(output + ": cannot write (folder '" + folder.string() + "' does not exist)");
-  if (access(folder.c_str(), W_OK) != 0)
-    throw OutputError(output + ": cannot write (folder '" + folder.string() + "' is not writable)");
-}
 
 std::string number(double value) {
   if (std::isnan(value)) return "nan";
@@ -149,7 +141,7 @@ void write_text_file(const std::string& path, const std::string& text) {
 }
 
 int run_evaluate(const EvaluateSettings& settings, bool distance_given) {
-  if (!settings.json.empty()) check_json_path(settings.json);
+  if (!settings.json.empty()) check_output_folder(settings.json);
   const PointCloud estimate = read_point_cloud(settings.estimate);
   const PointCloud ground_truth = read_point_cloud(settings.ground_truth);
   std::optional<OrientedSet> features;

@@ -2,6 +2,8 @@
 // one output row per point (columns in docs/ground_truth.md), plus the dense sharp-edge set.
 #include "sample_command.h"
 
+#include "output_paths.h"
+
 #include "vcm/errors.h"
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/sample/sample_mesh.h"
@@ -25,25 +27,6 @@ struct SampleSettings {
   double feature_spacing = 0.0;  // 0 = derive
   bool ascii = false;
 };
-
-std::string lower_extension(const std::string& path) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
-// Fail before sampling, not after it: .ply/.csv in a writable folder.
-void check_output_path(const std::string& option, const std::string& output) {
-  const std::string extension = lower_extension(output);
-  if (extension != ".ply" && extension != ".csv")
-    throw std::invalid_argument(option + ": '" + output + "' must end in .ply or .csv");
-  std::filesystem::path folder = std::filesystem::path(output).parent_path();
-  if (folder.empty()) folder = ".";
-  if (!std::filesystem::is_directory(folder))
-    throw OutputError(output + ": cannot write (folder '" + folder.string() + "' does not exist)");
-  if (access(folder.c_str(), W_OK) != 0)
-    throw OutputError(output + ": cannot write (folder '" + folder.string() + "' is not writable)");
-}
 
 bool is_mesh_path(const std::string& shape) {
   const std::string extension = lower_extension(shape);
@@ -79,8 +62,8 @@ void write_ground_truth(const std::string& path, const GroundTruthSample& sample
 
 int run_sample(SampleSettings settings, bool angle_given, bool radius_given, bool torus_given,
                bool feature_angle_given, bool band_options_given) {
-  check_output_path("--output", settings.output);
-  if (!settings.features.empty()) check_output_path("--features", settings.features);
+  check_cloud_output_path("--output", settings.output);
+  if (!settings.features.empty()) check_cloud_output_path("--features", settings.features);
   const bool mesh = is_mesh_path(settings.shape);
   const std::optional<Shape> shape = mesh ? std::nullopt : shape_from_name(settings.shape);
   if (!mesh && !shape)

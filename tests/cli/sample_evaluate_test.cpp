@@ -1,6 +1,8 @@
 // tests/cli/sample_evaluate_test.cpp — the `vcm sample` and `vcm evaluate` contracts
 // (conventions.md, docs/ground_truth.md): columns, rows, exit codes, and a sample → estimate →
 // evaluate round trip.
+#include "support/run_cli.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -17,20 +19,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run_vcm(const std::string& arguments) {
-  const std::string command = std::string(VCM_CLI_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using vcm::testing::RunResult;
+using vcm::testing::run_vcm;
 
 std::vector<std::string> lines_of(const std::string& path) {
   std::ifstream file(path);
