@@ -33,7 +33,7 @@ class MatrixSumTree {
 
  private:
   struct Node {
-    Eigen::Vector3d box_min, box_max;
+    Eigen::Vector3d box_min = Eigen::Vector3d::Zero(), box_max = Eigen::Vector3d::Zero();
     PackedSymmetric sum{};
     std::uint32_t begin = 0, end = 0;  // range in the permuted arrays
     std::int32_t left = -1, right = -1;  // children, -1 for a leaf
