@@ -1,0 +1,92 @@
+// include/vcm/estimate/features.h — sharp edges, corners and open borders from the convolved VCM
+// (paper §7.1.1, §7.2, §7.2.1). The rules and their derivations are in docs/method.md,
+// "Sharp edges, corners and open borders".
+#pragma once
+
+#include "vcm/covariance/convolve.h"
+#include "vcm/estimate/analyze.h"
+#include "vcm/types.h"
+
+#include <numbers>
+
+namespace vcm {
+
+/// §7.2.1 exact: the edge score r(p) = l2/(l1+l2+l3) at a point of a crease of external angle α
+/// (radians, 0 < α ≤ π) in the limit r/R → 0 (Proposition 7.1, Lemma 7.2):
+///   r(α) = ½ (α − sin α)/α.
+/// The paper's small-angle form r ≈ α²/12 (α ≥ 2√3 T^½) is the leading term of
+/// r = α²/12 − α⁴/240 + …: it overestimates r by 0.15% at 10°, 1.4% at 30°, 5.6% at 60°,
+/// 13% at 90° and 64% at 180° (where r = ½ exactly).
+/// Finite r/R only raises the score at the crease (the faces add (4π/3)(r/R) sin²(α/2) to the
+/// numerator and (4π/3)(r/R) to the denominator, docs/method.md), so T = r(α) detects every crease
+/// of angle ≥ α at its line.
+/// @throws std::invalid_argument unless 0 < α ≤ π
+[[nodiscard]] double threshold_for_angle(double external_angle);
+
+/// The inverse of threshold_for_angle on (0, ½]: the external angle α (radians) with r(α) = T;
+/// T ≥ ½ gives π. @throws std::invalid_argument unless T > 0
+[[nodiscard]] double angle_for_threshold(double threshold);
+
+/// §7.1.1: l3/(l1+l2+l3) of the VCM of a corner whose normal cone is the circular cone of full
+/// opening angle α (half-angle β = α/2): (1 − cos β)(2 + cos β)/6 (docs/method.md). A cube corner
+/// (normal cone = an octant) gives (π/30 − 1/15)/(π/10) = 0.1211, the cone with β = 41.4°.
+/// @throws std::invalid_argument unless 0 < α ≤ π
+[[nodiscard]] double corner_threshold_for_angle(double external_angle);
+
+/// Per-point feature flags, one row per point.
+struct Features {
+  Eigen::VectorXi edge;      //!< #P: 1 on a sharp edge (a crease, never an open border)
+  Eigen::VectorXi corner;    //!< #P: 1 on a corner (isotropic normal cone, §7.1.1)
+  Eigen::VectorXi boundary;  //!< #P: 1 within r of a sample on an open border of the surface
+  Points edge_directions;    //!< #P by 3: e3 (§7.2), unit; see features() for the boundary band
+  Eigen::VectorXd edge_scores;    //!< #P: l2/(l1+l2+l3) that `edge` was decided on
+  Eigen::VectorXi border_samples; //!< #P: 1 for the samples found on an open border
+};
+
+/// Options of features(); the defaults live here and nowhere else.
+struct FeatureOptions {
+  /// T of §7.2: edge where l2/(l1+l2+l3) ≥ T. Default: threshold_for_angle(30°) = 0.02254.
+  double threshold = threshold_for_angle(std::numbers::pi / 6);
+  /// §7.2.1 edges-only mode: also require l2/l3 ≥ edge_ratio, so that corners (l2 ≈ l3) and
+  /// points beside them are left out.
+  bool edges_only = false;
+  double edge_ratio = 4.0;  //!< edges-only mode: minimum l2/l3 (∞ when l3 = 0)
+  /// Corner where l3/(l1+l2+l3) ≥ corner_threshold; 0 = corner_threshold_for_angle(α) with
+  /// α = angle_for_threshold(threshold), so one angle drives both tests.
+  double corner_threshold = 0.0;
+  /// A sample is on an open border when the directions to its neighbours in B(p,r), projected on
+  /// its tangent plane (normal e1), leave an empty angle ≥ border_gap (radians). At a border the
+  /// empty angle is ≈ π (a hull vertex of the sampled region), at a crease and inside a face it
+  /// is small (≈ 2π ln N / N for N neighbours).
+  double border_gap = 0.75 * std::numbers::pi;
+  Kernel kernel = Kernel::Ball;  //!< the kernel `analysis` was convolved with
+  int neighbor_count = 50;       //!< k, for Kernel::Knn only
+  int threads = 0;               //!< 0 = all cores; results do not depend on it
+};
+
+/// Sharp edges (§7.2 step 2c), corners (§7.1.1) and open borders, per point.
+///
+/// 1. Border samples: the empty-angle test of FeatureOptions::border_gap (fewer than 3
+///    neighbours also counts as a border). `boundary` = 1 for every point within r of one.
+/// 2. The VCM is re-convolved without the cells of the border samples (their Voronoi cells open
+///    into the plane of the surface, a half-disc of radius R that scores like a crease of angle π).
+///    Off the boundary band this is exactly the matrix of `analysis`.
+/// 3. On that matrix, with l1 ≥ l2 ≥ l3 and Σ = l1+l2+l3:
+///      edge   = l2/Σ ≥ T (and, with edges_only, l2/l3 ≥ edge_ratio),
+///      corner = l3/Σ ≥ corner_threshold,
+///      edge direction = e3.
+///    So edge = (analysis.edge_scores ≥ T) everywhere except in the boundary band.
+///
+/// @param[in] points              #P by 3, the cloud that `vcm` belongs to
+/// @param[in] vcm                 #P matrices V(p) from compute_vcm (unconvolved)
+/// @param[in] analysis            analyze(points, convolve(points, vcm, r, {kernel ...}))
+/// @param[in] convolution_radius  r > 0: the convolution radius, and the radius of the border
+///                                test's neighbourhoods and of the boundary band (used by Knn too)
+/// @param[in] options             thresholds, mode, kernel, threads
+/// @return the per-point Features
+/// @throws std::invalid_argument naming the parameter if sizes differ, r <= 0, T <= 0,
+///         edge_ratio < 1, corner_threshold < 0 or border_gap not in (0, 2π]
+[[nodiscard]] Features features(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
+                                double convolution_radius, const FeatureOptions& options = {});
+
+}  // namespace vcm

@@ -1,0 +1,184 @@
+// src/estimate/features.cpp — §7.1.1, §7.2, §7.2.1 and the open-border rule of docs/method.md.
+#include "vcm/estimate/features.h"
+
+#include "common/parallel.h"
+#include "vcm/spatial/kd_tree.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vcm {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+void check_angle(double external_angle) {
+  if (!(external_angle > 0.0 && external_angle <= kPi))
+    throw std::invalid_argument("external angle must be in (0, π] radians, got " + std::to_string(external_angle));
+}
+
+// The normal of the plane that fits the neighbours best (least eigenvector of their covariance
+// about their centroid). Near a corner the VCM normal is that of the edge, and the third face,
+// seen edge-on in that tangent plane, would leave a false empty half-plane; the fitted plane
+// faces all of them.
+Eigen::Vector3d fitted_normal(const Points& points, const std::vector<Neighbor>& neighbors, const Eigen::Vector3d& fallback) {
+  if (neighbors.size() < 3) return fallback;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Neighbor& neighbor : neighbors) centroid += points.row(neighbor.index).transpose();
+  centroid /= static_cast<double>(neighbors.size());
+  Covariance spread = Covariance::Zero();
+  for (const Neighbor& neighbor : neighbors) {
+    const Eigen::Vector3d offset = points.row(neighbor.index).transpose() - centroid;
+    spread += offset * offset.transpose();
+  }
+  return Eigen::SelfAdjointEigenSolver<Covariance>(spread).eigenvectors().col(0);
+}
+
+// The largest empty angle around p among the directions to its neighbours, projected on the
+// plane orthogonal to `normal`; 2π when fewer than 3 directions are left.
+double largest_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d& normal,
+                           const std::vector<Neighbor>& neighbors, std::vector<double>& angles) {
+  const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
+  angles.clear();
+  for (const Neighbor& neighbor : neighbors) {
+    if (neighbor.index == p) continue;
+    const Eigen::Vector3d offset = (points.row(neighbor.index) - points.row(p)).transpose();
+    const double a = offset.dot(u), b = offset.dot(v);
+    if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;  // duplicate or on the normal
+    angles.push_back(std::atan2(b, a));
+  }
+  if (angles.size() < 3) return 2.0 * kPi;
+  std::sort(angles.begin(), angles.end());
+  double gap = angles.front() + 2.0 * kPi - angles.back();
+  for (std::size_t k = 1; k < angles.size(); ++k) gap = std::max(gap, angles[k] - angles[k - 1]);
+  return gap;
+}
+
+}  // namespace
+
+double threshold_for_angle(double external_angle) {
+  check_angle(external_angle);
+  // §7.2.1 / Lemma 7.2: λ1,2 = R⁴/8 (α ± sin α) per unit length, so λ2/(λ1+λ2) = ½ (α − sin α)/α.
+  return 0.5 * (external_angle - std::sin(external_angle)) / external_angle;
+}
+
+double angle_for_threshold(double threshold) {
+  if (!(threshold > 0.0 && std::isfinite(threshold)))
+    throw std::invalid_argument("threshold must be a positive number, got " + std::to_string(threshold));
+  if (threshold >= 0.5) return kPi;
+  double low = 0.0, high = kPi;  // r(α) increases from 0 to ½ on (0, π]
+  for (int step = 0; step < 200 && high - low > 1e-15; ++step) {
+    const double middle = 0.5 * (low + high);
+    (middle > 0.0 && threshold_for_angle(middle) < threshold ? low : high) = middle;
+  }
+  return 0.5 * (low + high);
+}
+
+double corner_threshold_for_angle(double external_angle) {
+  check_angle(external_angle);
+  // §7.1.1: the cone of half-angle β has ∫ωz² dω = 2π(1 − cos³β)/3 and ∫ωx² dω = π(2 − 3cosβ
+  // + cos³β)/3 over its solid angle 2π(1 − cos β), so l3/Σ = (1 − cos β)(2 + cos β)/6.
+  const double c = std::cos(0.5 * external_angle);
+  return (1.0 - c) * (2.0 + c) / 6.0;
+}
+
+Features features(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
+                  double convolution_radius, const FeatureOptions& options) {
+  const Eigen::Index count = points.rows();
+  if (vcm.size() != static_cast<std::size_t>(count))
+    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " + std::to_string(count) + " points");
+  if (analysis.eigenvalues.rows() != count || analysis.normals.rows() != count ||
+      analysis.edge_directions.rows() != count || analysis.edge_scores.size() != count)
+    throw std::invalid_argument("analysis: " + std::to_string(analysis.eigenvalues.rows()) + " rows for " +
+                                std::to_string(count) + " points");
+  if (!(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
+    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
+  if (!(options.threshold > 0.0 && std::isfinite(options.threshold)))
+    throw std::invalid_argument("threshold must be a positive number, got " + std::to_string(options.threshold));
+  if (!(options.edge_ratio >= 1.0)) throw std::invalid_argument("edge_ratio must be >= 1, got " + std::to_string(options.edge_ratio));
+  if (!(options.corner_threshold >= 0.0))
+    throw std::invalid_argument("corner_threshold must be >= 0, got " + std::to_string(options.corner_threshold));
+  if (!(options.border_gap > 0.0 && options.border_gap <= 2.0 * kPi))
+    throw std::invalid_argument("border_gap must be in (0, 2π], got " + std::to_string(options.border_gap));
+  detail::check_threads(options.threads);
+  const double corner_threshold = options.corner_threshold > 0.0
+                                      ? options.corner_threshold
+                                      : corner_threshold_for_angle(angle_for_threshold(options.threshold));
+
+  Features result;
+  result.edge = Eigen::VectorXi::Zero(count);
+  result.corner = Eigen::VectorXi::Zero(count);
+  result.boundary = Eigen::VectorXi::Zero(count);
+  result.border_samples = Eigen::VectorXi::Zero(count);
+  result.edge_directions = analysis.edge_directions;
+  result.edge_scores = analysis.edge_scores;
+  if (count == 0) return result;
+
+  // Step 1: border samples (empty angle ≥ border_gap in the tangent plane), then the band.
+  const KdTree tree(points);
+  detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
+    thread_local std::vector<Neighbor> neighbors;
+    thread_local std::vector<double> angles;
+    const auto i = static_cast<Eigen::Index>(k);
+    tree.within_radius(points.row(i).transpose(), convolution_radius, neighbors);
+    const Eigen::Vector3d normal = fitted_normal(points, neighbors, analysis.normals.row(i).transpose());
+    const double gap = largest_empty_angle(points, i, normal, neighbors, angles);
+    result.border_samples[i] = gap >= options.border_gap ? 1 : 0;
+  });
+  bool any_border = false;
+  for (Eigen::Index i = 0; i < count; ++i) any_border = any_border || result.border_samples[i] != 0;
+  if (any_border) {
+    // The band: every point within r of a border sample (|p − q| ≤ r is symmetric).
+    detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
+      thread_local std::vector<Neighbor> neighbors;
+      const auto i = static_cast<Eigen::Index>(k);
+      tree.within_radius(points.row(i).transpose(), convolution_radius, neighbors);
+      for (const Neighbor& neighbor : neighbors)
+        if (result.border_samples[neighbor.index] != 0) {
+          result.boundary[i] = 1;
+          break;
+        }
+    });
+  }
+
+  // Step 2: in the band, the convolved VCM without the border samples' cells.
+  CovarianceList border_free;
+  if (any_border) {
+    CovarianceList kept = vcm;
+    for (Eigen::Index i = 0; i < count; ++i)
+      if (result.border_samples[i] != 0) kept[static_cast<std::size_t>(i)].setZero();
+    border_free = convolve(points, kept, convolution_radius,
+                           {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
+  }
+
+  // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3.
+  detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    Eigen::Vector3d l = analysis.eigenvalues.row(i).transpose();
+    if (result.boundary[i] != 0) {
+      const Eigen::SelfAdjointEigenSolver<Covariance> solver(border_free[k]);
+      l = solver.eigenvalues().reverse();
+      Eigen::Vector3d e3 = solver.eigenvectors().col(0);
+      if (e3.dot(analysis.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
+      result.edge_directions.row(i) = e3.transpose();
+    }
+    const double total = l.sum();
+    const double score = total > 0.0 ? l[1] / total : 0.0;  // §7.2 step 2c
+    result.edge_scores[i] = score;
+    bool edge = score >= options.threshold;
+    if (options.edges_only) edge = edge && l[1] >= options.edge_ratio * std::max(0.0, l[2]);  // §7.2.1
+    result.edge[i] = edge ? 1 : 0;
+    result.corner[i] = total > 0.0 && l[2] / total >= corner_threshold ? 1 : 0;  // §7.1.1
+  });
+  return result;
+}
+
+}  // namespace vcm
