@@ -173,10 +173,14 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     const double total = l.sum();
     const double score = total > 0.0 ? l[1] / total : 0.0;  // §7.2 step 2c
     result.edge_scores[i] = score;
-    bool edge = score >= options.threshold;
-    if (options.edges_only) edge = edge && l[1] >= options.edge_ratio * std::max(0.0, l[2]);  // §7.2.1
+    const bool sharp = score >= options.threshold;
+    // §7.1.1: a corner is a sharp point whose normal cone is wide across too (l3 large). The cone
+    // test alone is weaker than the edge test (corner_threshold_for_angle(α) ≈ α²/16 < α²/12), and
+    // on smooth parts l2 ≈ l3 both carry the curvature and the cells' cross-sections.
+    result.corner[i] = sharp && l[2] / total >= corner_threshold ? 1 : 0;
+    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large.
+    const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
     result.edge[i] = edge ? 1 : 0;
-    result.corner[i] = total > 0.0 && l[2] / total >= corner_threshold ? 1 : 0;  // §7.1.1
   });
   return result;
 }

@@ -4,16 +4,19 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <algorithm>
-#include <cmath>
+#include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -78,7 +81,9 @@ TEST_F(EstimateCommand, WritesTheContractFieldsInInputOrder) {
   std::ifstream file(output);
   std::string header;
   std::getline(file, header);
-  EXPECT_EQ(header, "x,y,z,nx,ny,nz,l1,l2,l3,edge_score,vxx,vxy,vxz,vyy,vyz,vzz");
+  EXPECT_EQ(header,
+            "x,y,z,nx,ny,nz,l1,l2,l3,edge_score,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,mean_abs_curvature,edge,ex,ey,ez,"
+            "corner,boundary,vxx,vxy,vxz,vyy,vyz,vzz");
   std::ifstream original(input);
   int rows = 0;
   std::string line;
@@ -154,8 +159,76 @@ TEST_F(EstimateCommand, UsageErrorsExitOne) {
   EXPECT_EQ(run_vcm("estimate a.xyz -o out.txt").exit_code, 1);  // output must be .ply or .csv
   const RunResult help = run_vcm("estimate --help");
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* option : {"--offset-radius", "--convolution-radius", "--kernel", "--k", "--threads", "--raw-vcm", "--ascii"})
+  for (const char* option : {"--offset-radius", "--convolution-radius", "--kernel", "--k", "--threads", "--raw-vcm", "--ascii",
+                             "--threshold", "--min-angle", "--edges-only"})
     EXPECT_NE(help.output.find(option), std::string::npos) << option;
+  EXPECT_NE(help.output.find("=30"), std::string::npos) << "--min-angle prints its default";
+}
+
+// Reads a CSV written by `vcm estimate` into named columns.
+std::map<std::string, std::vector<double>> read_columns(const std::string& path) {
+  std::ifstream file(path);
+  std::string line;
+  std::getline(file, line);
+  std::vector<std::string> names;
+  std::istringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) names.push_back(name);
+  std::map<std::string, std::vector<double>> columns;
+  while (std::getline(file, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (std::size_t k = 0; k < names.size() && std::getline(row, cell, ','); ++k) columns[names[k]].push_back(std::stod(cell));
+  }
+  return columns;
+}
+
+// The curvature and feature fields obey their definitions (conventions.md) row by row: on a
+// closed sphere there is no border, so edge = (edge_score >= T) with T printed on stderr.
+TEST_F(EstimateCommand, CurvatureAndFeatureFieldsFollowTheirDefinitions) {
+  const std::string input = sphere_xyz(6000);
+  const std::string output = (folder_ / "out.csv").string();
+  const RunResult result = run_vcm("estimate " + input + " -o " + output + " -r 0.2 -R 0.5 --threshold 0.018");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("threshold T = 0.018 "), std::string::npos) << result.output;
+  auto c = read_columns(output);
+  ASSERT_EQ(c["k1"].size(), 6000u);
+  double mean_k = 0.0;
+  int edges = 0;
+  for (std::size_t i = 0; i < 6000; ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_GE(c["k1"][i], c["k2"][i]);
+    ASSERT_GE(c["k2"][i], 0.0);
+    ASSERT_DOUBLE_EQ(c["mean_abs_curvature"][i], c["k1"][i] + c["k2"][i]);
+    const Eigen::Vector3d n(c["nx"][i], c["ny"][i], c["nz"][i]), d1(c["d1x"][i], c["d1y"][i], c["d1z"][i]),
+        d2(c["d2x"][i], c["d2y"][i], c["d2z"][i]), e(c["ex"][i], c["ey"][i], c["ez"][i]);
+    ASSERT_NEAR(d1.norm(), 1.0, 1e-9);
+    ASSERT_NEAR(d2.norm(), 1.0, 1e-9);
+    ASSERT_NEAR(e.norm(), 1.0, 1e-9);
+    ASSERT_NEAR(d1.dot(d2), 0.0, 1e-9);
+    ASSERT_LT(std::abs(d1.dot(n)), 0.05);  // tangent to the sphere
+    ASSERT_EQ(c["edge"][i], c["edge_score"][i] >= 0.018 ? 1.0 : 0.0);
+    ASSERT_EQ(c["boundary"][i], 0.0);
+    ASSERT_TRUE(c["corner"][i] == 0.0 || c["edge"][i] == 1.0);
+    mean_k += 0.5 * (c["k1"][i] + c["k2"][i]) / 6000;
+    edges += c["edge"][i] == 1.0;
+  }
+  EXPECT_NEAR(mean_k, 1.0, 0.05);  // unit sphere; the accuracy itself is tested in tests/estimate
+  EXPECT_GT(edges, 0) << "T = 0.018 lies inside the spread of this sparse sphere's scores (cell cross-sections add ~0.008), so both values occur";
+  EXPECT_LT(edges, 6000);
+}
+
+TEST_F(EstimateCommand, MinAngleSetsTheThreshold) {
+  const std::string input = sphere_xyz(500);
+  const RunResult by_angle = run_vcm("estimate " + input + " -o " + (folder_ / "a.ply").string() + " --min-angle 10");
+  ASSERT_EQ(by_angle.exit_code, 0) << by_angle.output;
+  EXPECT_NE(by_angle.output.find("threshold T = 0.00253"), std::string::npos) << by_angle.output;  // (α − sin α)/(2α)
+  const RunResult by_default = run_vcm("estimate " + input + " -o " + (folder_ / "b.ply").string() + " --edges-only");
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.output;
+  EXPECT_NE(by_default.output.find("threshold T = 0.0225352 (from --min-angle 30 deg)"), std::string::npos) << by_default.output;
+  EXPECT_NE(by_default.output.find("edges only"), std::string::npos) << by_default.output;
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --min-angle 10 --threshold 0.1").exit_code, 1);
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --min-angle 0").exit_code, 1);
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --threshold -1").exit_code, 1);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ namespace vcm {
 /// Per-point feature flags, one row per point.
 struct Features {
   Eigen::VectorXi edge;      //!< #P: 1 on a sharp edge (a crease, never an open border)
-  Eigen::VectorXi corner;    //!< #P: 1 on a corner (isotropic normal cone, §7.1.1)
+  Eigen::VectorXi corner;    //!< #P: 1 on a corner (wide normal cone, §7.1.1); also an edge unless edges_only
   Eigen::VectorXi boundary;  //!< #P: 1 within r of a sample on an open border of the surface
   Points edge_directions;    //!< #P by 3: e3 (§7.2), unit; see features() for the boundary band
   Eigen::VectorXd edge_scores;    //!< #P: l2/(l1+l2+l3) that `edge` was decided on
@@ -73,7 +73,9 @@ struct FeatureOptions {
 ///    Off the boundary band this is exactly the matrix of `analysis`.
 /// 3. On that matrix, with l1 ≥ l2 ≥ l3 and Σ = l1+l2+l3:
 ///      edge   = l2/Σ ≥ T (and, with edges_only, l2/l3 ≥ edge_ratio),
-///      corner = l3/Σ ≥ corner_threshold,
+///      corner = l2/Σ ≥ T and l3/Σ ≥ corner_threshold (a sharp point whose normal cone is wide
+///               in both directions; corner_threshold_for_angle(α) < threshold_for_angle(α), so
+///               the cone test alone would fire first on smooth curved parts),
 ///      edge direction = e3.
 ///    So edge = (analysis.edge_scores ≥ T) everywhere except in the boundary band.
 ///
