@@ -214,6 +214,9 @@ PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std
   std::string_view token;
   for (const PlyElement& element : header.elements) {
     const bool is_vertex = &element == &vertex;
+    // An element without properties holds no tokens, whatever its count: walking it item by item
+    // would spin through a forged count of 2^64 - 1 (the vertex element always has x y z).
+    if (element.properties.empty()) continue;
     std::optional<PointCloudBuilder> builder;
     if (is_vertex) {
       // Each value takes a character and a separator: k complete vertices of n values need

@@ -139,7 +139,19 @@ bool parse_double(std::string_view token, double& value) {
 std::string quote_token(std::string_view token) {
   constexpr std::size_t max_shown = 40;
   std::string text = "'";  // appended piece by piece: "'" + std::string trips GCC 12's -Wrestrict
-  text.append(token.substr(0, max_shown));
+  // Control bytes (NUL, ESC, CR, ...) are shown as \xNN: raw, they cut the message short (NUL
+  // ends the C string that is printed) or act on the terminal. Bytes >= 0x80 stay (UTF-8 names).
+  for (const char c : token.substr(0, max_shown)) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte != 0x7F) {
+      text.push_back(c);
+      continue;
+    }
+    constexpr const char* hex = "0123456789ABCDEF";
+    text.append("\\x");
+    text.push_back(hex[byte >> 4]);
+    text.push_back(hex[byte & 0xF]);
+  }
   if (token.size() > max_shown) text.append("...");
   text.append("'");
   return text;

@@ -54,7 +54,8 @@ void advise_huge_pages(void* data, std::size_t bytes);
 /// @return false when token is not entirely one number
 [[nodiscard]] bool parse_double(std::string_view token, double& value);
 
-/// token in single quotes for a message, cut to 40 characters ("'abc'", "'aaaa...'").
+/// token in single quotes for a message, cut to 40 bytes ("'abc'", "'aaaa...'"); control bytes
+/// are written as \xNN ("'a\x00b'"), so the message stays one printable line.
 [[nodiscard]] std::string quote_token(std::string_view token);
 
 /// Throws InputError "file:line: coordinate is not finite (nan)" unless value is finite.
