@@ -82,6 +82,31 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
     return unit_normal.dot(x) - unit_offset;
   };
 
+  // A plane that nearly coincides with a face — the bisectors of two samples 1e-12 apart, seen
+  // from a third — lies within the tolerance band of that face's vertices, so each face would
+  // take its own in/out decisions and the polytope would tear (measured on a cloud with a copy
+  // of every sample 1e-12 away: V off by up to 40%). Where it stays within kCoincidentBand
+  // tolerances of the face's plane over the whole cell (checked at every vertex: the gap between
+  // two planes is affine), it can only shave a sliver that thin (1e-9 R) off the cell, and it is
+  // skipped. 1000 measured best: copies 1e-13 to 1e-8 apart then match the slicing reference to
+  // 4e-9 (100 left 2e-6 at 1e-11; 10000 costs accuracy at 1e-9).
+  constexpr double kCoincidentBand = 1000.0;
+  for (const CellFace& face : faces_) {
+    if (unit_normal.dot(face.normal) < 1.0 - 1e-10) continue;  // not parallel to a few 1e-5
+    bool coincident = true;
+    for (const CellFace& other : faces_) {
+      for (const Eigen::Vector3d& vertex : other.polygon) {
+        const double gap = signed_distance(vertex) - (face.normal.dot(vertex) - face.offset);
+        if (std::abs(gap) > kCoincidentBand * tolerance) {
+          coincident = false;
+          break;
+        }
+      }
+      if (!coincident) break;
+    }
+    if (coincident) return false;
+  }
+
   bool any_outside = false;
   for (const CellFace& face : faces_) {
     for (const Eigen::Vector3d& vertex : face.polygon) {

@@ -28,7 +28,9 @@ class ConvexCell {
 
   /// Keeps {x : normal·x ≤ offset}. normal need not be unit. Vertices within `tolerance` of the
   /// plane (in units of x) count as on it, so a plane through a vertex or an edge — co-spherical
-  /// samples, square grids — changes nothing and adds no sliver face.
+  /// samples, square grids — changes nothing and adds no sliver face. A plane within 1000
+  /// tolerances of an existing face's plane over the whole cell (near-duplicate samples) is
+  /// skipped: it could only shave off a sliver that thin.
   /// @return true if the cell changed
   bool clip(const Eigen::Vector3d& normal, double offset, double tolerance);
 
