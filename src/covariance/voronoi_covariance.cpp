@@ -12,6 +12,8 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <stdexcept>
 
 namespace vcm {
 
@@ -51,6 +53,15 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
                            const VoronoiCovarianceOptions& options) {
   detail::validate_points(points);
   detail::validate_positive(offset_radius, "offset_radius");
+  // V(p) grows as R⁵ (eq. 2.1) and the convolution adds many of them: outside this range R⁵
+  // overflows to inf or underflows to 0 (and squared distances to denormals), and NaN follows.
+  if (offset_radius < kSmallestOffsetRadius || offset_radius > kLargestOffsetRadius) {
+    char message[160];
+    std::snprintf(message, sizeof message,
+                  "offset_radius must lie within [%g, %g] (V grows as R^5), got %g: rescale the "
+                  "coordinates", kSmallestOffsetRadius, kLargestOffsetRadius, offset_radius);
+    throw std::invalid_argument(message);
+  }
   CovarianceList result(static_cast<std::size_t>(points.rows()));
   const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   if (options.cell_method == CellMethod::Delaunay) {

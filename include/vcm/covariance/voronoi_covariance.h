@@ -13,6 +13,11 @@ enum class CellMethod {
               //!< costs more the larger the empty ball — slow for large R (docs/benchmarks.md)
 };
 
+/// The range of offset radii compute_vcm() accepts: V(p) ~ R⁵ and its sums stay finite and
+/// normal in double precision (1e±275) inside it.
+inline constexpr double kSmallestOffsetRadius = 1e-55;
+inline constexpr double kLargestOffsetRadius = 1e55;
+
 /// Options of compute_vcm(); the defaults live here and nowhere else.
 struct VoronoiCovarianceOptions {
   CellMethod cell_method = CellMethod::Delaunay;  //!< chosen by bench/ (docs/benchmarks.md)
@@ -34,8 +39,8 @@ struct VoronoiCovarianceOptions {
 /// @return #P symmetric positive semi-definite 3×3 matrices, entry i for points.row(i). A point
 ///         given k times (bit-identical coordinates) is one Voronoi site: each copy receives 1/k
 ///         of that site's V, so sums over the cloud (the convolution) are as with one copy.
-/// @throws std::invalid_argument naming the parameter if #P < 4, R <= 0 or a coordinate is
-///         not finite
+/// @throws std::invalid_argument naming the parameter if #P < 4, R <= 0, R is outside
+///         [kSmallestOffsetRadius, kLargestOffsetRadius] or a coordinate is not finite
 /// \see convolve (eq. 2.2), analyze (§6, §7.2)
 [[nodiscard]] CovarianceList compute_vcm(const Points& points, double offset_radius,
                                          const VoronoiCovarianceOptions& options = {});
