@@ -42,6 +42,9 @@ Eigen::Vector3d fitted_normal(const Points& points, const std::vector<Neighbor>&
   return Eigen::SelfAdjointEigenSolver<Covariance>(spread).eigenvectors().col(0);
 }
 
+// Nearest samples (within r) that decide whether p is on an open border.
+constexpr int kBorderNeighbors = 64;
+
 // The largest empty angle around p among the directions to its neighbours, projected on the
 // plane orthogonal to `normal`; 2π when fewer than 3 directions are left.
 double largest_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d& normal,
@@ -123,30 +126,32 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   if (count == 0) return result;
 
   // Step 1: border samples (empty angle ≥ border_gap in the tangent plane), then the band.
+  // The empty angle is read off the kBorderNeighbors nearest samples within r, not all of
+  // B(p, r): the ring nearest to p already shows an open half-plane, and the cost stays flat
+  // when B(p, r) holds thousands of points (1M-point clouds with r = 0.1 hold ~3,500).
   const KdTree tree(points);
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> neighbors;
     thread_local std::vector<double> angles;
     const auto i = static_cast<Eigen::Index>(k);
-    tree.within_radius(points.row(i).transpose(), convolution_radius, neighbors);
+    tree.nearest(points.row(i).transpose(), kBorderNeighbors, neighbors);
+    const double squared_radius = convolution_radius * convolution_radius;
+    std::erase_if(neighbors, [&](const Neighbor& n) { return n.squared_distance > squared_radius; });
     const Eigen::Vector3d normal = fitted_normal(points, neighbors, analysis.normals.row(i).transpose());
     const double gap = largest_empty_angle(points, i, normal, neighbors, angles);
     result.border_samples[i] = gap >= options.border_gap ? 1 : 0;
   });
   bool any_border = false;
-  for (Eigen::Index i = 0; i < count; ++i) any_border = any_border || result.border_samples[i] != 0;
-  if (any_border) {
-    // The band: every point within r of a border sample (|p − q| ≤ r is symmetric).
-    detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
-      thread_local std::vector<Neighbor> neighbors;
-      const auto i = static_cast<Eigen::Index>(k);
+  {
+    // The band: every point within r of a border sample. Marked from the border samples, which
+    // are few, so closed surfaces pay nothing; sequential, so no two threads write one flag.
+    std::vector<Neighbor> neighbors;
+    for (Eigen::Index i = 0; i < count; ++i) {
+      if (result.border_samples[i] == 0) continue;
+      any_border = true;
       tree.within_radius(points.row(i).transpose(), convolution_radius, neighbors);
-      for (const Neighbor& neighbor : neighbors)
-        if (result.border_samples[neighbor.index] != 0) {
-          result.boundary[i] = 1;
-          break;
-        }
-    });
+      for (const Neighbor& neighbor : neighbors) result.boundary[neighbor.index] = 1;
+    }
   }
 
   // Step 2: in the band, the convolved VCM without the border samples' cells.
