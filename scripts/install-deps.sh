@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Installs vcm's build and test dependencies from Debian 12 packages (as root, or through sudo).
 set -euo pipefail
+# clang-14 and libclang-rt-14-dev: only for the libFuzzer targets of fuzz/ (scripts/fuzz.sh); the
+# main build and the sanitizer build (scripts/sanitize.sh) use g++.
 packages=(build-essential cmake pkg-config libeigen3-dev libnanoflann-dev libtbb-dev libcgal-dev
-          libgmp-dev libmpfr-dev libcli11-dev libgtest-dev libbenchmark-dev hyperfine time)
+          libgmp-dev libmpfr-dev libcli11-dev libgtest-dev libbenchmark-dev hyperfine time
+          clang-14 libclang-rt-14-dev)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

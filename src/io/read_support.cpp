@@ -195,17 +195,20 @@ PointCloudBuilder::PointCloudBuilder(const std::vector<std::string>& column_name
   advise_huge_pages(cloud_.extra_values.data(),
                     row_capacity * static_cast<std::size_t>(extra_count) * sizeof(double));
   // x y z go to their position column (row-major, stride 3), the others to the next extra
-  // column (column-major, stride 1), in file order.
+  // column (column-major, stride 1), in file order. Without rows, data() is null and null + 1 is
+  // undefined (UBSan, found by fuzz/): the destinations stay null, set() is never called then.
   Eigen::Index extra = 0;
   for (std::size_t column = 0; column < column_names.size(); ++column) {
     const auto axis = std::find(xyz_columns.begin(), xyz_columns.end(), column);
     if (axis != xyz_columns.end()) {
-      destinations_[column] = cloud_.positions.data() + (axis - xyz_columns.begin());
+      destinations_[column] =
+          row_capacity == 0 ? nullptr : cloud_.positions.data() + (axis - xyz_columns.begin());
       strides_[column] = 3;
       continue;
     }
     cloud_.extra_names.push_back(column_names[column]);
-    destinations_[column] = cloud_.extra_values.col(extra++).data();
+    destinations_[column] = row_capacity == 0 ? nullptr : cloud_.extra_values.col(extra).data();
+    ++extra;
     strides_[column] = 1;
   }
 }
