@@ -10,6 +10,11 @@ endif()
 
 option(VCM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VCM_BUILD_BENCH "Build bench/ (the CGAL comparison needs libcgal-dev)" ON)
+option(VCM_SANITIZE "Build every target with AddressSanitizer and UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+if(VCM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
