@@ -26,3 +26,9 @@ target_compile_options(bench_vs_cgal PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(make_icosahedron_cloud make_icosahedron_cloud.cpp)
 target_link_libraries(make_icosahedron_cloud PRIVATE vcm CLI11::CLI11)
 target_compile_options(make_icosahedron_cloud PRIVATE -Wall -Wextra -Wpedantic)
+
+# The segmentation stages on files, for scripts/compare_tomato_gudhi.py and
+# scripts/experiments/segment_fandisk.sh (ToMATo on a given graph, Rips graph export, mesh patches).
+add_executable(segment_tool segment_tool.cpp)
+target_link_libraries(segment_tool PRIVATE vcm)
+target_compile_options(segment_tool PRIVATE -Wall -Wextra -Wpedantic)
