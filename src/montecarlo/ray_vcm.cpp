@@ -1,8 +1,9 @@
 // src/montecarlo/ray_vcm.cpp — see include/vcm/montecarlo/ray_vcm.h.
 //
 // Per point p (in parallel, one point per task): (1) the first samples q and their bisector
-// data; (2) the M stratified directions; (3) for each direction, ρ(ω) by clipping then
-// certifying; (4) V(p) = (|S^{d−1}|/M) Σ ωωᵀ min(ρ,R)^{d+2}/(d+2). Copies share their site's V.
+// data; (2) the exit of every ray through the first clips alone; (3) the control variate: that
+// clipped cell integrated on the dense direction set; (4) the certified rays, exact ρ(ω), whose
+// difference from the clipped cell corrects it. Copies share their site's V.
 #include "vcm/montecarlo/ray_vcm.h"
 
 #include "common/parallel.h"
@@ -12,6 +13,8 @@
 #include "vcm/montecarlo/kd_tree_nd.h"
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/QR>
 
 #include <array>
 #include <cmath>
@@ -65,58 +68,76 @@ double radical_inverse(std::uint64_t index, std::uint64_t base) {
 
 constexpr std::array<std::uint64_t, 16> kPrimes = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53};
 
-}  // namespace
-
-namespace detail {
-
-Eigen::MatrixXd stratified_directions(int dimension, int direction_count, std::uint64_t seed, std::uint64_t stream) {
-  CounterRandom random(seed, stream);
+// The unrotated direction sets, M by d unit rows: d = 2, M equally spaced angles; d = 3, the
+// spherical Fibonacci lattice (z equally spaced in area, golden-angle turns); d >= 4, the Halton
+// points (a low-discrepancy set of [0,1]^d, shifted by ½/M) through Φ⁻¹ on every coordinate and
+// normalised (the direction of a standard Gaussian vector is uniform on S^{d−1}).
+Eigen::MatrixXd base_directions(int dimension, int direction_count) {
   Eigen::MatrixXd directions(direction_count, dimension);
   const double count = static_cast<double>(direction_count);
   if (dimension == 2) {
-    // M equally spaced angles, one uniform offset: each angle is uniform, the set is stratified.
-    const double offset = random.uniform();
     for (int j = 0; j < direction_count; ++j) {
-      const double angle = 2.0 * std::numbers::pi * (j + offset) / count;
+      const double angle = 2.0 * std::numbers::pi * j / count;
       directions.row(j) << std::cos(angle), std::sin(angle);
     }
   } else if (dimension == 3) {
-    // Spherical Fibonacci lattice (z equally spaced in area, golden-angle turns) under a uniform
-    // random rotation (Shoemake's quaternion), so each direction is uniform on S².
+    const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int j = 0; j < direction_count; ++j) {
+      const double z = 1.0 - (2.0 * j + 1.0) / count;
+      const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
+      directions.row(j) << ring * std::cos(golden_angle * j), ring * std::sin(golden_angle * j), z;
+    }
+  } else {
+    for (int j = 0; j < direction_count; ++j) {
+      for (int k = 0; k < dimension; ++k) {
+        double u = radical_inverse(static_cast<std::uint64_t>(j), kPrimes[static_cast<std::size_t>(k)]) + 0.5 / count;
+        u -= std::floor(u);
+        directions(j, k) = inverse_normal_cdf(std::clamp(u, 0x1.0p-60, 1.0 - 0x1.0p-53));
+      }
+      directions.row(j).normalize();
+    }
+  }
+  return directions;
+}
+
+// A uniformly random rotation of R^d (Haar measure): d = 2, a uniform angle; d = 3, Shoemake's
+// uniform quaternion; d >= 4, the Q of a Gaussian matrix's QR with the signs of R's diagonal
+// moved into Q (Mezzadri, "How to generate random matrices from the classical compact groups",
+// Notices AMS 2007), then one column negated if needed so that det = +1.
+Eigen::MatrixXd random_rotation(int dimension, detail::CounterRandom& random) {
+  if (dimension == 2) {
+    const double angle = 2.0 * std::numbers::pi * random.uniform();
+    return (Eigen::Matrix2d() << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle)).finished();
+  }
+  if (dimension == 3) {
     const double u1 = random.uniform(), u2 = random.uniform(), u3 = random.uniform();
     const Eigen::Quaterniond rotation(std::sqrt(u1) * std::cos(2.0 * std::numbers::pi * u3),
                                       std::sqrt(1.0 - u1) * std::sin(2.0 * std::numbers::pi * u2),
                                       std::sqrt(1.0 - u1) * std::cos(2.0 * std::numbers::pi * u2),
                                       std::sqrt(u1) * std::sin(2.0 * std::numbers::pi * u3));
-    const Eigen::Matrix3d turn = rotation.toRotationMatrix();
-    const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
-    for (int j = 0; j < direction_count; ++j) {
-      const double z = 1.0 - (2.0 * j + 1.0) / count;
-      const double ring = std::sqrt(std::max(0.0, 1.0 - z * z));
-      const Eigen::Vector3d omega(ring * std::cos(golden_angle * j), ring * std::sin(golden_angle * j), z);
-      directions.row(j) = (turn * omega).transpose();
-    }
-  } else {
-    // Halton points (a low-discrepancy set in [0,1]^d) with a uniform random shift modulo 1
-    // (Cranley–Patterson: each point is uniform in the cube), through Φ⁻¹ on every coordinate:
-    // a standard Gaussian vector, whose direction is uniform on S^{d−1}.
-    if (dimension > static_cast<int>(kPrimes.size()))
-      throw std::invalid_argument("ray_vcm: dimension above " + std::to_string(kPrimes.size()) + " is not supported");
-    Eigen::VectorXd shift(dimension);
-    for (int k = 0; k < dimension; ++k) shift[k] = random.uniform();
-    for (int j = 0; j < direction_count; ++j) {
-      double squared_norm = 0.0;
-      for (int k = 0; k < dimension; ++k) {
-        double u = radical_inverse(static_cast<std::uint64_t>(j) + 1, kPrimes[static_cast<std::size_t>(k)]) + shift[k];
-        u -= std::floor(u);
-        u = std::clamp(u, 0x1.0p-60, 1.0 - 0x1.0p-53);
-        directions(j, k) = inverse_normal_cdf(u);
-        squared_norm += directions(j, k) * directions(j, k);
-      }
-      directions.row(j) /= std::sqrt(squared_norm);
-    }
+    return rotation.toRotationMatrix();
   }
-  return directions;
+  Eigen::MatrixXd gaussian(dimension, dimension);
+  for (int a = 0; a < dimension; ++a)
+    for (int b = 0; b < dimension; ++b) gaussian(a, b) = random.normal();
+  const Eigen::HouseholderQR<Eigen::MatrixXd> qr(gaussian);
+  Eigen::MatrixXd q = qr.householderQ();
+  const Eigen::MatrixXd r = qr.matrixQR().triangularView<Eigen::Upper>();
+  for (int k = 0; k < dimension; ++k)
+    if (r(k, k) < 0.0) q.col(k) *= -1.0;
+  if (q.determinant() < 0.0) q.col(0) *= -1.0;
+  return q;
+}
+
+}  // namespace
+
+namespace detail {
+
+Eigen::MatrixXd stratified_directions(int dimension, int direction_count, std::uint64_t seed, std::uint64_t stream) {
+  if (dimension > static_cast<int>(kPrimes.size()))
+    throw std::invalid_argument("ray_vcm: dimension above " + std::to_string(kPrimes.size()) + " is not supported");
+  CounterRandom random(seed, stream);
+  return base_directions(dimension, direction_count) * random_rotation(dimension, random).transpose();
 }
 
 }  // namespace detail
@@ -129,6 +150,8 @@ CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius, const Ray
   detail::validate_positive(offset_radius, "offset_radius");
   if (options.direction_count < 1)
     throw std::invalid_argument("direction_count must be >= 1, got " + std::to_string(options.direction_count));
+  if (options.clip_direction_count < -1)
+    throw std::invalid_argument("clip_direction_count must be >= -1, got " + std::to_string(options.clip_direction_count));
   if (options.neighbor_count < 0)
     throw std::invalid_argument("neighbor_count must be >= 0, got " + std::to_string(options.neighbor_count));
   const int dimension = static_cast<int>(points.cols());
@@ -137,8 +160,11 @@ CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius, const Ray
   const auto point_count = static_cast<std::size_t>(points.rows());
   const int first_clips = options.neighbor_count > 0 ? options.neighbor_count : 8 * dimension;
   const double squared_radius = offset_radius * offset_radius;
-  const double weight = detail::unit_sphere_area(dimension) / options.direction_count / (dimension + 2);
+  const int clip_directions = options.clip_direction_count >= 0 ? options.clip_direction_count : 16 * options.direction_count;
+  const double weight = detail::unit_sphere_area(dimension) / (dimension + 2);
 
+  const Eigen::MatrixXd certified_base = base_directions(dimension, options.direction_count);
+  const Eigen::MatrixXd dense_base = clip_directions > 0 ? base_directions(dimension, clip_directions) : Eigen::MatrixXd();
   const KdTreeNd tree(points);
   const detail::CopyGroups groups = detail::copy_groups(points);
   CovarianceListNd result(point_count);
@@ -158,19 +184,38 @@ CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius, const Ray
       squared_lengths[used] = offsets.col(used).squaredNorm();
       ++used;
     }
-    // (2)
-    const Eigen::MatrixXd directions =
-        detail::stratified_directions(dimension, options.direction_count, options.seed, i);
+    // (2) Clip by the first bisectors {x : (q−p)·x ≤ |q−p|²/2}: along ω the exit is
+    // |q−p|²/(2ω·(q−p)) for ω·(q−p) > 0, i.e. 1/max(1/R, max_q ω·g_q) with g_q = 2(q−p)/|q−p|²:
+    // one matrix product and a column-wise maximum for a whole direction set.
+    Eigen::MatrixXd scaled(dimension, used);
+    for (Eigen::Index k = 0; k < used; ++k) scaled.col(k) = offsets.col(k) * (2.0 / squared_lengths[k]);
+    const auto first_clip_exits = [&](const Eigen::MatrixXd& directions) {
+      Eigen::VectorXd inverse_exits = Eigen::VectorXd::Constant(directions.rows(), 1.0 / offset_radius);
+      if (used > 0)
+        inverse_exits = inverse_exits.cwiseMax((scaled.transpose() * directions.transpose()).colwise().maxCoeff().transpose());
+      return Eigen::VectorXd(inverse_exits.cwiseInverse());
+    };
+    // eq. 2.1 along a ray: ∫_0^t s^{d+1} ds ωωᵀ = t^{d+2}/(d+2) ωωᵀ (1/(d+2) is in `weight`).
+    const auto ray_moment = [&](double t) { return std::pow(std::min(t * t, squared_radius), 0.5 * (dimension + 2)); };
+    // Point i's directions: the two base sets under two random rotations drawn from (seed, i).
+    detail::CounterRandom random(options.seed, i);
+    const Eigen::MatrixXd directions = certified_base * random_rotation(dimension, random).transpose();
+
+    // (3) Control variate: the first-clip cell on the dense direction set, no queries:
+    // Σ_j t_j^{d+2} ω_j ω_jᵀ = Dᵀ diag(t^{d+2}) D.
+    Eigen::MatrixXd clipped_sum = Eigen::MatrixXd::Zero(dimension, dimension);
+    if (clip_directions > 0) {
+      const Eigen::MatrixXd dense = dense_base * random_rotation(dimension, random).transpose();
+      const Eigen::VectorXd moments = first_clip_exits(dense).unaryExpr(ray_moment);
+      clipped_sum = (dense.array().colwise() * moments.array()).matrix().transpose() * dense;
+    }
+    // (4) The certified rays: exact ρ(ω); with the control variate only the difference counts.
+    const Eigen::VectorXd first_exits = first_clip_exits(directions);
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(dimension, dimension);
     Eigen::VectorXd y(dimension);
     for (Eigen::Index j = 0; j < directions.rows(); ++j) {
       const Eigen::VectorXd omega = directions.row(j).transpose();
-      // (3) Clip by the first bisectors {x : (q−p)·x ≤ |q−p|²/2}: exit at |q−p|²/(2ω·(q−p)).
-      double t = offset_radius;
-      for (Eigen::Index k = 0; k < used; ++k) {
-        const double along = omega.dot(offsets.col(k));
-        if (along > 0.0 && squared_lengths[k] < 2.0 * t * along) t = squared_lengths[k] / (2.0 * along);
-      }
+      double t = first_exits[j];
       // Certify: if no sample is closer to y = p + tω than p, [p, y] ⊂ Vor(p) and ρ(ω) ≥ t.
       for (int round = 0; round < kMaximumCertificateRounds; ++round) {
         y = p + t * omega;
@@ -182,11 +227,12 @@ CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius, const Ray
         if (!(exit < t)) break;  // rounding: y is on that bisector already
         t = exit;
       }
-      // (4) eq. 2.1 along the ray: ∫_0^t s^{d+1} ds ωωᵀ = t^{d+2}/(d+2) ωωᵀ (1/(d+2) is in weight).
-      const double moment = std::pow(std::min(t * t, squared_radius), 0.5 * (dimension + 2));
-      sum.selfadjointView<Eigen::Lower>().rankUpdate(omega, moment);
+      const double difference = clip_directions > 0 ? ray_moment(t) - ray_moment(first_exits[j]) : ray_moment(t);
+      if (difference != 0.0) sum.selfadjointView<Eigen::Lower>().rankUpdate(omega, difference);
     }
-    const Eigen::MatrixXd full = sum.selfadjointView<Eigen::Lower>();
+    const Eigen::MatrixXd lower = sum.selfadjointView<Eigen::Lower>();
+    Eigen::MatrixXd full = lower / options.direction_count;
+    if (clip_directions > 0) full += clipped_sum / clip_directions;
     result[i] = full * (weight / groups.copy_count[i]);
   });
   for (std::size_t i = 0; i < point_count; ++i) {

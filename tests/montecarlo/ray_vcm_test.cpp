@@ -55,8 +55,8 @@ TEST(MonteCarloRayVcm, CertificateMakesTheFirstClipsIrrelevant) {
   // With one first clip, most exits come from the certificate rounds; with 60, from the clips.
   // Both must give the exact ρ(ω), hence the same matrices up to rounding.
   const PointsNd points = testing::hypersphere_points(500, 3, 1.0, 21);
-  const CovarianceListNd few = ray_vcm(points, 0.4, {.direction_count = 64, .neighbor_count = 1});
-  const CovarianceListNd many = ray_vcm(points, 0.4, {.direction_count = 64, .neighbor_count = 60});
+  const CovarianceListNd few = ray_vcm(points, 0.4, {.direction_count = 64, .clip_direction_count = 0, .neighbor_count = 1});
+  const CovarianceListNd many = ray_vcm(points, 0.4, {.direction_count = 64, .clip_direction_count = 0, .neighbor_count = 60});
   EXPECT_LT(testing::relative_error(few, many), 1e-12);
 }
 
@@ -64,8 +64,8 @@ TEST(MonteCarloRayVcm, ConvergesToTheExact3DVcmFasterThanOneOverRootM) {
   const PointsNd cloud = testing::hypersphere_points(400, 3, 1.0, 17);
   const double radius = 0.3;
   const CovarianceListNd exact = testing::to_nd(compute_vcm(Points(cloud), radius));
-  const double coarse = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 128}), exact);
-  const double fine = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 2048}), exact);
+  const double coarse = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 128, .clip_direction_count = 0}), exact);
+  const double fine = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 2048, .clip_direction_count = 0}), exact);
   std::printf("[ figures  ] rays, 400 sphere points, R=0.3: error %.5f at M=128, %.5f at M=2048 (ratio %.1f; 1/sqrt(M) would give 4)\n",
               coarse, fine, coarse / fine);
   // The integrand is continuous with kinks along the cell's edges, so stratification gives about
@@ -78,13 +78,27 @@ TEST(MonteCarloRayVcm, ConvergesToTheExactPlanarVcm) {
   const PointsNd cloud = testing::hypersphere_points(300, 2, 1.0, 8);
   const CovarianceList2 exact2 = planar_vcm(Points2(cloud), 0.2);
   CovarianceListNd exact(exact2.begin(), exact2.end());
-  const double coarse = testing::relative_error(ray_vcm(cloud, 0.2, {.direction_count = 256}), exact);
-  const double fine = testing::relative_error(ray_vcm(cloud, 0.2, {.direction_count = 4096}), exact);
+  const double coarse = testing::relative_error(ray_vcm(cloud, 0.2, {.direction_count = 256, .clip_direction_count = 0}), exact);
+  const double fine = testing::relative_error(ray_vcm(cloud, 0.2, {.direction_count = 4096, .clip_direction_count = 0}), exact);
   std::printf("[ figures  ] rays 2D, 300 circle points: error %.2e at M=256, %.2e at M=4096\n", coarse, fine);
   // Equally spaced angles: M^{-2} once every cell's angular features are resolved; random samples
   // of a circle have very close pairs (thin cells), so the measured rate is ~M^{-1.35}. Require M^{-1}.
   EXPECT_GT(coarse / fine, 16.0);
   EXPECT_LT(fine, 1e-3);
+}
+
+TEST(MonteCarloRayVcm, ControlVariateReducesTheErrorOfNeedleCells) {
+  // 3000 points on the unit sphere, R = 0.3 ≈ 7 spacings: the cells are needles whose V sits in
+  // a small solid angle. At equal certified rays (M = 64) the dense first-clip control variate
+  // (M_c = 1024) must cut the error by more than 4 (M_c/M = 16, and the error goes like 1/M).
+  const PointsNd cloud = testing::hypersphere_points(3000, 3, 1.0, 31);
+  const double radius = 0.3;
+  const CovarianceListNd exact = testing::to_nd(compute_vcm(Points(cloud), radius));
+  const double plain = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 64, .clip_direction_count = 0}), exact);
+  const double controlled = testing::relative_error(ray_vcm(cloud, radius, {.direction_count = 64, .clip_direction_count = 1024}), exact);
+  std::printf("[ figures  ] rays, 3000 sphere points, R=0.3, M=64: error %.4f plain, %.4f with the control variate (M_c=1024)\n",
+              plain, controlled);
+  EXPECT_LT(controlled, plain / 4.0);
 }
 
 TEST(MonteCarloRayVcm, SameResultForAnyThreadCountAndSeedMatters) {

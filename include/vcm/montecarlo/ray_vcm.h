@@ -15,7 +15,9 @@ namespace vcm {
 
 /// Options of ray_vcm(); the defaults live here and nowhere else.
 struct RayVcmOptions {
-  int direction_count = 256;  //!< M, directions per point
+  int direction_count = 256;  //!< M, certified rays per point (each costs ≥ 1 nearest-neighbour query)
+  int clip_direction_count = -1;  //!< M_c, rays of the control variate per point (first clips only,
+                                  //!< no query); -1 = 16·M, 0 = no control variate
   int neighbor_count = 0;     //!< nearest samples clipped first (0 = 8·d); the exit point of each
                               //!< ray is then certified by a nearest-neighbour query, so any value
                               //!< gives the exact ρ(ω) (a larger one saves certificate queries)
@@ -29,6 +31,14 @@ struct RayVcmOptions {
 /// ρ(ω) the distance from p to the boundary of Vor(p) along ω. The radial integral is exact, so
 /// only the direction is sampled: the estimate is (|S^{d−1}|/M) Σⱼ ωⱼωⱼᵀ min(ρ(ωⱼ),R)^{d+2}/(d+2).
 ///
+/// Control variate: let ρ̃(ω) be the exit from the cell clipped by the first samples only (no
+/// query, a few flops per sample) and f̃ the same integrand with ρ̃. Then
+///   V̂ = (|S^{d−1}|/M_c) Σ_{dense} f̃(ω) + (|S^{d−1}|/M) Σ_{certified} (f − f̃)(ω),
+/// two independent stratified sets; it is unbiased, and f − f̃ = 0 wherever the first samples
+/// already bound the cell, so the error is that of the cheap dense set (M_c = 16 M by default).
+/// Needle-shaped cells (R ≫ the spacing) put most of V in a small solid angle, which is why many
+/// cheap directions pay.
+///
 /// ρ(ω) is exact: t = min(R, min over the first samples q of |q−p|²/(2ω·(q−p)) for ω·(q−p) > 0);
 /// then the nearest sample q of y = p + tω is looked up; if q is not closer to y than p, the
 /// segment [p, y] lies in the (convex) cell and ρ ≥ t, so t is the exit; otherwise y lies beyond
@@ -36,18 +46,18 @@ struct RayVcmOptions {
 /// strictly, so this ends). Cost per point: M × (one or a few queries + the first clips), whatever
 /// the number of samples within 2R.
 ///
-/// Directions (stratified, each marginally uniform on S^{d−1}, so the estimate is unbiased):
-/// d = 2, M equally spaced angles with a random offset; d = 3, the spherical Fibonacci lattice
-/// under a uniformly random rotation; d >= 4, a randomly shifted Halton sequence in [0,1]^d
-/// mapped by the normal inverse CDF and normalised. Point i's randomness depends on (seed, i).
+/// Directions (stratified, each marginally uniform on S^{d−1}, so the estimate is unbiased): a
+/// fixed set under a uniformly random rotation per point and per set — d = 2, M equally spaced
+/// angles; d = 3, the spherical Fibonacci lattice; d >= 4, Halton points of [0,1]^d mapped by the
+/// normal inverse CDF and normalised. Point i's randomness depends on (seed, i) only.
 /// Copies (bit-identical rows) are one site: each receives 1/k of its matrix, as in compute_vcm.
 ///
 /// @param[in] points         #P by d, d >= 2, #P >= 1, finite
 /// @param[in] offset_radius  R > 0
-/// @param[in] options        M, first clips, seed, threads, progress
+/// @param[in] options        M, M_c, first clips, seed, threads, progress
 /// @return #P symmetric positive semi-definite d×d matrices, entry i for points.row(i)
 /// @throws std::invalid_argument naming the parameter if #P < 1, d < 2, a coordinate is not
-///         finite, R <= 0, M < 1 or neighbor_count < 0
+///         finite, R <= 0, M < 1, M_c < −1 or neighbor_count < 0
 /// \see monte_carlo_vcm (Fig. 3), compute_vcm (exact, 3D), planar_vcm (exact, 2D)
 [[nodiscard]] CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius,
                                        const RayVcmOptions& options = {});
