@@ -1,0 +1,180 @@
+// apps/vcm/estimate_pipeline.cpp — see estimate_pipeline.h.
+#include "estimate_pipeline.h"
+
+#include "progress.h"
+#include "vcm/covariance/convolve.h"
+#include "vcm/covariance/robust_vcm.h"
+#include "vcm/covariance/voronoi_covariance.h"
+#include "vcm/estimate/analyze.h"
+#include "vcm/estimate/curvature.h"
+#include "vcm/estimate/default_radii.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace vcm::cli {
+namespace {
+
+// CLI11's PositiveNumber prints the whole double range; say it plainly instead.
+const CLI::Validator kPositive(
+    [](std::string& text) -> std::string {
+      double value = 0.0;
+      try {
+        value = std::stod(text);
+      } catch (const std::exception&) {
+        return "must be a positive number, got '" + text + "'";
+      }
+      return value > 0.0 && std::isfinite(value) ? "" : "must be a positive number, got " + text;
+    },
+    "POSITIVE");
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Kernel kernel_named(const std::string& name) {
+  return name == "hat" ? Kernel::Hat : name == "knn" ? Kernel::Knn : Kernel::Ball;
+}
+
+// V(p) of eq. 2.1, or the δ-VCM with --robust k.
+CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points& points, double offset_radius) {
+  if (settings.robust_neighbors == 0)
+    return compute_vcm(points, offset_radius, {.threads = settings.threads, .progress = progress_printer("voronoi cells")});
+  const RobustVcmOptions options{.neighbor_count = settings.robust_neighbors,
+                                 .threads = settings.threads,
+                                 .progress = progress_printer("delta-VCM cells")};
+  std::fprintf(stderr, "[vcm] delta-VCM: distance to the measure with k = %d, quadrature lattice spacing R/40 = %.6g\n",
+               options.neighbor_count, offset_radius / 40.0);
+  return compute_robust_vcm(points, offset_radius, options);
+}
+
+// The table of conventions.md: core fields, curvatures and features, then the optional raw V(p).
+void fill_table(const EstimateSettings& settings, const Points& points, const CovarianceList& vcm,
+                const Analysis& analysis, const Curvature& curvatures, EstimateOutput& output) {
+  for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "l1", "l2", "l3", "edge_score", "k1", "k2", "d1x", "d1y",
+                           "d1z", "d2x", "d2y", "d2z", "mean_abs_curvature"})
+    output.columns.push_back({name});
+  output.columns.push_back({"edge", true});
+  for (const char* name : {"ex", "ey", "ez"}) output.columns.push_back({name});
+  output.columns.push_back({"corner", true});
+  output.columns.push_back({"boundary", true});
+  const auto raw_column = static_cast<Eigen::Index>(output.columns.size());
+  if (settings.raw_vcm)
+    for (const char* name : {"vxx", "vxy", "vxz", "vyy", "vyz", "vzz"}) output.columns.push_back({name});
+
+  const Features& flags = output.features;
+  Eigen::MatrixXd& table = output.table;
+  table.resize(points.rows(), static_cast<Eigen::Index>(output.columns.size()));
+  table.leftCols(3) = points;
+  table.middleCols(3, 3) = analysis.normals;
+  table.middleCols(6, 3) = analysis.eigenvalues;
+  table.col(9) = analysis.edge_scores;
+  table.col(10) = curvatures.k1;
+  table.col(11) = curvatures.k2;
+  table.middleCols(12, 3) = curvatures.d1;
+  table.middleCols(15, 3) = curvatures.d2;
+  table.col(18) = curvatures.mean_abs_curvature;
+  table.col(19) = flags.edge.cast<double>();
+  table.middleCols(20, 3) = flags.edge_directions;
+  table.col(23) = flags.corner.cast<double>();
+  table.col(24) = flags.boundary.cast<double>();
+  if (settings.raw_vcm) {
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      const Covariance& v = vcm[static_cast<std::size_t>(i)];
+      table.row(i).segment(raw_column, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
+    }
+  }
+}
+
+}  // namespace
+
+void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
+  command.add_option("-R,--offset-radius", settings.offset_radius, "Offset radius R of eq. 2.1 (default: 10 r)")
+      ->check(kPositive);
+  command.add_option("-r,--convolution-radius", settings.convolution_radius,
+                     "Convolution radius r of eq. 2.2 (default: B(p,r) holds ~50 points)")->check(kPositive);
+  command.add_option("--kernel", settings.kernel, "Convolution kernel: ball (eq. 2.2), hat (1-|x-p|/r), knn")
+      ->check(CLI::IsMember({"ball", "hat", "knn"}))->capture_default_str();
+  command.add_option("-k,--k", settings.neighbor_count, "Neighbours summed by --kernel knn")
+      ->check(CLI::Range(1, 1000000))->capture_default_str();
+  command.add_option("--robust", settings.robust_neighbors,
+                     "delta-VCM: distance to the measure of the K nearest samples instead of the nearest one, "
+                     "against outliers (K >= 2; about 200x slower; default: off)")
+      ->check(CLI::Range(2, 1000));
+  command.add_option("-j,--threads", settings.threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  char threshold_help[160];
+  std::snprintf(threshold_help, sizeof threshold_help,
+                "Edge threshold T on l2/(l1+l2+l3) (default: from --min-angle, %.4g at %g deg)",
+                threshold_for_angle(settings.min_angle * std::numbers::pi / 180.0), settings.min_angle);
+  CLI::Option* threshold = command.add_option("-T,--threshold", settings.threshold, threshold_help)->check(kPositive);
+  command.add_option("--min-angle", settings.min_angle, "Smallest external crease angle to detect, degrees; T = (a - sin a)/(2a)")
+      ->check(CLI::Range(1e-6, 180.0))->capture_default_str()->excludes(threshold);
+  command.add_flag("--edges-only", settings.edges_only,
+                   "Sharp edges only: also require l2/l3 >= " + std::to_string(static_cast<int>(FeatureOptions{}.edge_ratio)) +
+                       ", leaving corners out (default: off)");
+  command.add_flag("--raw-vcm", settings.raw_vcm, "Also write the unconvolved V(p) as vxx vxy vxz vyy vyz vzz");
+  command.add_flag("--ascii", settings.ascii, "Write ASCII PLY instead of binary");
+}
+
+EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
+  const auto start = std::chrono::steady_clock::now();
+  EstimateOutput output;
+  double& r = output.convolution_radius;
+  double& R = output.offset_radius;
+  r = settings.convolution_radius;
+  R = settings.offset_radius;
+  if (r <= 0.0 || R <= 0.0) {
+    const SuggestedRadii suggested = suggest_radii(points);
+    if (r <= 0.0) {
+      r = suggested.convolution_radius;
+      std::fprintf(stderr, "[vcm] convolution radius r = %.6g (derived: B(p,r) holds ~50 points)\n", r);
+    }
+    if (R <= 0.0) {
+      R = 10.0 * r;
+      std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: 10 r)\n", R);
+    }
+  }
+  const Kernel kernel = kernel_named(settings.kernel);
+  std::fprintf(stderr, "[vcm] R = %.6g, r = %.6g, kernel = %s%s\n", R, r, settings.kernel.c_str(),
+               kernel == Kernel::Knn ? (", k = " + std::to_string(settings.neighbor_count)).c_str() : "");
+
+  const CovarianceList vcm = voronoi_covariance(settings, points, R);
+  std::fprintf(stderr, "[vcm] voronoi covariance done (%.2f s)\n", seconds_since(start));
+  const CovarianceList convolved = convolve(points, vcm, r,
+                                            {.kernel = kernel,
+                                             .neighbor_count = settings.neighbor_count,
+                                             .threads = settings.threads,
+                                             .progress = progress_printer("convolution")});
+  const Analysis analysis = analyze(points, convolved, {.threads = settings.threads});
+  std::fprintf(stderr, "[vcm] convolution and eigen-analysis done (%.2f s)\n", seconds_since(start));
+
+  // §7.2.1: T from the smallest external angle to detect, unless given.
+  const double threshold =
+      settings.threshold > 0.0 ? settings.threshold : threshold_for_angle(settings.min_angle * std::numbers::pi / 180.0);
+  const double corner_threshold = corner_threshold_for_angle(angle_for_threshold(threshold));
+  if (settings.threshold > 0.0)
+    std::fprintf(stderr, "[vcm] threshold T = %.6g (creases of external angle >= %.4g deg), corner threshold %.6g%s\n",
+                 threshold, angle_for_threshold(threshold) * 180.0 / std::numbers::pi, corner_threshold,
+                 settings.edges_only ? ", edges only" : "");
+  else
+    std::fprintf(stderr, "[vcm] threshold T = %.6g (from --min-angle %.4g deg), corner threshold %.6g%s\n", threshold,
+                 settings.min_angle, corner_threshold, settings.edges_only ? ", edges only" : "");
+  const Curvature curvatures = curvature(points, vcm, analysis, r,
+                                         {.kernel = kernel, .neighbor_count = settings.neighbor_count, .threads = settings.threads});
+  output.features = features(points, vcm, analysis, r,
+                             {.threshold = threshold,
+                              .edges_only = settings.edges_only,
+                              .kernel = kernel,
+                              .neighbor_count = settings.neighbor_count,
+                              .threads = settings.threads});
+  std::fprintf(stderr, "[vcm] curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points\n",
+               seconds_since(start), static_cast<long long>(output.features.edge.sum()),
+               static_cast<long long>(output.features.corner.sum()), static_cast<long long>(output.features.boundary.sum()));
+  fill_table(settings, points, vcm, analysis, curvatures, output);
+  return output;
+}
+
+}  // namespace vcm::cli
