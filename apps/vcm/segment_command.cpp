@@ -1,0 +1,137 @@
+// apps/vcm/segment_command.cpp — §8: the estimate pipeline (estimate_pipeline.h), then the Rips
+// graph, the geodesic distance g to the feature points and persistence-based clustering of g;
+// one output row per input point: the estimate fields, geodesic_distance and label.
+#include "segment_command.h"
+
+#include "estimate_pipeline.h"
+#include "output_paths.h"
+#include "vcm/io/read_point_cloud.h"
+#include "vcm/io/write_point_cloud.h"
+#include "vcm/segment/segment.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+
+namespace vcm::cli {
+namespace {
+
+struct SegmentCommand {
+  std::string input, output, diagram;
+  EstimateSettings settings;
+  double rips_radius = 0.0;  // 0 = r
+  int knn_graph = 0;         // k > 0: the k-nearest-neighbour graph instead of Rips
+  double persistence = -1.0;  // < 0: from the largest gap of the diagram
+  int min_size = 0;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The diagram as CSV, one row per peak in order of birth: the peak's row in the input and
+// position, birth and death of g (death -inf: the oldest of its connected component), prominence
+// (inf for those) and the label of the segment the peak ended in.
+void write_diagram(const std::string& path, const Points& points, const Segmentation& segmentation) {
+  const PersistenceDiagram& diagram = segmentation.diagram;
+  const std::vector<OutputColumn> columns{{"peak", true}, {"x"}, {"y"}, {"z"}, {"birth"}, {"death"}, {"prominence"}, {"label", true}};
+  Eigen::MatrixXd table(diagram.peaks.size(), static_cast<Eigen::Index>(columns.size()));
+  const Eigen::VectorXd prominences = diagram.prominences();
+  for (Eigen::Index n = 0; n < diagram.peaks.size(); ++n) {
+    const int peak = diagram.peaks[n];
+    table.row(n) << peak, points(peak, 0), points(peak, 1), points(peak, 2), diagram.births[n], diagram.deaths[n],
+        prominences[n], segmentation.labels[peak];
+  }
+  write_point_cloud(path, columns, table);
+}
+
+int run_segment(const SegmentCommand& command) {
+  // Fail before the computation, not after it.
+  check_cloud_output_path("--output", command.output);
+  if (!command.diagram.empty()) {
+    if (lower_extension(command.diagram) != ".csv")
+      throw std::invalid_argument("--diagram: '" + command.diagram + "' must end in .csv");
+    check_output_folder(command.diagram);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (command.settings.threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                         static_cast<std::size_t>(command.settings.threads));
+  const PointCloud cloud = read_point_cloud(command.input);
+  const Points& points = cloud.positions;
+  std::fprintf(stderr, "[vcm] read %lld points from %s\n", static_cast<long long>(points.rows()), command.input.c_str());
+  EstimateOutput estimates = run_estimate_pipeline(command.settings, points);
+
+  // §8: the graph, g = distance to the feature points (edge or corner), ToMATo on g.
+  const auto segment_start = std::chrono::steady_clock::now();
+  SegmentOptions options{.persistence_threshold = command.persistence >= 0.0 ? command.persistence
+                                                                             : std::numeric_limits<double>::quiet_NaN(),
+                         .min_cluster_size = command.min_size,
+                         .threads = command.settings.threads};
+  if (command.knn_graph > 0) {
+    options.graph = GraphKind::Knn;
+    options.neighbor_count = command.knn_graph;
+    std::fprintf(stderr, "[vcm] graph: symmetric %d-nearest-neighbour graph\n", command.knn_graph);
+  } else {
+    options.rips_radius = command.rips_radius > 0.0 ? command.rips_radius : estimates.convolution_radius;
+    std::fprintf(stderr, "[vcm] graph: Rips graph, mu = %.6g%s\n", options.rips_radius,
+                 command.rips_radius > 0.0 ? "" : " (derived: the convolution radius r)");
+  }
+  const Segmentation segmentation = segment(points, feature_points(estimates.features), options);
+  std::fprintf(stderr, "[vcm] segmentation done (%.2f s): %lld edges, %lld peaks, %lld feature points\n",
+               seconds_since(segment_start), static_cast<long long>(segmentation.edge_count),
+               static_cast<long long>(segmentation.diagram.peaks.size()),
+               static_cast<long long>(feature_points(estimates.features).sum()));
+  std::printf("segments K = %d, persistence threshold tau = %.6g (%s)\n", segmentation.cluster_count,
+              segmentation.persistence_threshold, command.persistence >= 0.0 ? "given" : "largest gap of the diagram");
+  std::fflush(stdout);
+
+  // The estimate columns, then geodesic_distance and label (conventions.md).
+  estimates.columns.push_back({"geodesic_distance"});
+  estimates.columns.push_back({"label", true});
+  Eigen::MatrixXd table(points.rows(), estimates.table.cols() + 2);
+  table.leftCols(estimates.table.cols()) = estimates.table;
+  table.col(estimates.table.cols()) = segmentation.geodesic_distances;
+  table.col(estimates.table.cols() + 1) = segmentation.labels.cast<double>();
+  write_point_cloud(command.output, estimates.columns, table, {.ascii = command.settings.ascii});
+  if (!command.diagram.empty()) {
+    write_diagram(command.diagram, points, segmentation);
+    std::fprintf(stderr, "[vcm] wrote the persistence diagram to %s (plot: scripts/plot_persistence_diagram.py)\n",
+                 command.diagram.c_str());
+  }
+  std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(), seconds_since(start));
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_segment_command(CLI::App& app) {
+  auto command = std::make_shared<SegmentCommand>();
+  CLI::App* segment = app.add_subcommand("segment", "Estimates plus a segmentation into smooth patches (paper §8)");
+  segment->add_option("input", command->input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off")->required();
+  segment->add_option("-o,--output", command->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
+  add_estimate_options(*segment, command->settings);
+  CLI::Option* rips = segment->add_option("--rips-radius", command->rips_radius,
+                                          "Rips graph parameter mu: edges between points closer than mu (default: r)")
+                          ->check(CLI::PositiveNumber);
+  segment->add_option("--knn-graph", command->knn_graph,
+                      "Use the symmetric K-nearest-neighbour graph instead of the Rips graph")
+      ->check(CLI::Range(1, 100000))->excludes(rips);
+  segment->add_option("--persistence", command->persistence,
+                      "Persistence threshold tau: a patch survives when its prominence in g exceeds tau "
+                      "(default: from the largest gap of the diagram)")
+      ->check(CLI::NonNegativeNumber);
+  segment->add_option("--min-size", command->min_size,
+                      "Merge segments of fewer points into the neighbour they share most edges with (default: 0, off)")
+      ->check(CLI::NonNegativeNumber);
+  segment->add_option("--diagram", command->diagram,
+                      "Write the persistence diagram (peak x y z birth death prominence label) to this .csv");
+  return [command] { return run_segment(*command); };
+}
+
+}  // namespace vcm::cli

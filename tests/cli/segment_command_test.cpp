@@ -1,0 +1,111 @@
+// tests/cli/segment_command_test.cpp — the `vcm segment` contract (conventions.md, §8): the
+// estimate fields unchanged plus geodesic_distance and label, K and τ on stdout, the diagram
+// file, and the exit codes.
+#include "support/run_cli.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using vcm::testing::RunResult;
+using vcm::testing::run_vcm;
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream file(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(file, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  for (std::string field; std::getline(stream, field, ',');) fields.push_back(field);
+  return fields;
+}
+
+class SegmentCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = fs::temp_directory_path() / ("vcm_segment_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(folder_);
+    const RunResult sampled = run_vcm("sample cube -n 12000 --seed 1 -o " + path("cube.ply"));
+    ASSERT_EQ(sampled.exit_code, 0) << sampled.output;
+  }
+  static void TearDownTestSuite() { fs::remove_all(folder_); }
+  static std::string path(const std::string& name) { return (folder_ / name).string(); }
+  static inline fs::path folder_;
+};
+
+constexpr const char* kRadii = " -R 0.5 -r 0.15";
+
+TEST_F(SegmentCommand, EstimateFieldsPlusDistanceAndLabel) {
+  RunResult result = run_vcm("segment " + path("cube.ply") + " -o " + path("seg.csv") + kRadii + " --diagram " + path("diagram.csv"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("segments K = 6, persistence threshold tau = "), std::string::npos) << result.output;
+  result = run_vcm("estimate " + path("cube.ply") + " -o " + path("estimate.csv") + kRadii);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::vector<std::string> segmented = lines_of(path("seg.csv")), estimated = lines_of(path("estimate.csv"));
+  ASSERT_EQ(segmented.size(), 12001u);
+  ASSERT_EQ(estimated.size(), 12001u);
+  EXPECT_EQ(segmented[0], estimated[0] + ",geodesic_distance,label");
+  std::set<int> labels;
+  for (std::size_t row = 1; row < segmented.size(); ++row) {
+    // every estimate field is the same text: the same pipeline ran
+    ASSERT_EQ(segmented[row].rfind(estimated[row] + ",", 0), 0u) << "row " << row;
+    const std::vector<std::string> fields = split(segmented[row]);
+    const int label = std::stoi(fields.back());
+    labels.insert(label);
+    const double distance = std::stod(fields[fields.size() - 2]);
+    const std::vector<std::string> header = split(segmented[0]);
+    const auto column = [&](const char* name) {
+      return std::stoi(fields[std::find(header.begin(), header.end(), name) - header.begin()]);
+    };
+    // g = 0 exactly on the feature points (edge or corner) and only there
+    EXPECT_EQ(distance == 0.0, column("edge") == 1 || column("corner") == 1) << "row " << row;
+  }
+  EXPECT_EQ(labels, (std::set<int>{0, 1, 2, 3, 4, 5}));
+  const std::vector<std::string> diagram = lines_of(path("diagram.csv"));
+  ASSERT_GE(diagram.size(), 7u);
+  EXPECT_EQ(diagram[0], "peak,x,y,z,birth,death,prominence,label");
+  EXPECT_EQ(split(diagram[1])[5], "-inf") << "the oldest peak never dies";
+}
+
+TEST_F(SegmentCommand, GivenThresholdAndGraphOptions) {
+  // τ above every finite prominence: one segment for the connected cube.
+  RunResult result = run_vcm("segment " + path("cube.ply") + " -o " + path("one.ply") + kRadii + " --persistence 100");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("segments K = 1, persistence threshold tau = 100 (given)"), std::string::npos) << result.output;
+  result = run_vcm("segment " + path("cube.ply") + " -o " + path("knn.csv") + kRadii + " --knn-graph 10");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("segments K = 6,"), std::string::npos) << result.output;
+  result = run_vcm("segment " + path("cube.ply") + " -o " + path("small.csv") + kRadii + " --min-size 100000");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("segments K = 1,"), std::string::npos) << "every segment is too small: " << result.output;
+}
+
+TEST_F(SegmentCommand, ExitCodes) {
+  const std::string input = path("cube.ply");
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --persistence -1").exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --rips-radius 0").exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --rips-radius 0.1 --knn-graph 5").exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --diagram " + path("d.txt")).exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.txt")).exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + path("missing.ply") + " -o " + path("x.csv")).exit_code, 2);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("no/such/folder/x.csv")).exit_code, 3);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --diagram " + path("no/such/d.csv")).exit_code, 3);
+  EXPECT_FALSE(fs::exists(path("x.csv"))) << "no partial output";
+}
+
+}  // namespace
