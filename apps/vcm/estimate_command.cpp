@@ -2,6 +2,7 @@
 // (estimate_pipeline.h), write one output row per input point (field names in conventions.md).
 #include "estimate_command.h"
 
+#include "estimate_any_dimension.h"
 #include "estimate_pipeline.h"
 #include "output_paths.h"
 #include "vcm/io/read_point_cloud.h"
@@ -19,9 +20,12 @@ namespace {
 struct EstimateCommand {
   std::string input, output;
   EstimateSettings settings;
+  AnyDimensionSettings any;  //!< --method, --samples, --seed, --dimension (estimate_any_dimension.h)
 };
 
 int run_estimate(const EstimateCommand& command) {
+  if (uses_any_dimension_path(command.any))
+    return run_estimate_any_dimension(command.input, command.output, command.settings, command.any);
   // Fail before the computation, not after it: the output must be .ply/.csv in a writable folder.
   check_cloud_output_path("--output", command.output);
   const auto start = std::chrono::steady_clock::now();
@@ -47,6 +51,7 @@ std::function<int()> add_estimate_command(CLI::App& app) {
   estimate->add_option("input", command->input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off")->required();
   estimate->add_option("-o,--output", command->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
   add_estimate_options(*estimate, command->settings);
+  add_any_dimension_options(*estimate, command->any);
   return [command] { return run_estimate(*command); };
 }
 
