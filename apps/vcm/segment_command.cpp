@@ -5,12 +5,14 @@
 
 #include "estimate_pipeline.h"
 #include "output_paths.h"
+#include "vcm/estimate/default_radii.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/segment/segment.h"
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,9 +80,17 @@ int run_segment(const SegmentCommand& command) {
     options.neighbor_count = command.knn_graph;
     std::fprintf(stderr, "[vcm] graph: symmetric %d-nearest-neighbour graph\n", command.knn_graph);
   } else {
-    options.rips_radius = command.rips_radius > 0.0 ? command.rips_radius : estimates.convolution_radius;
-    std::fprintf(stderr, "[vcm] graph: Rips graph, mu = %.6g%s\n", options.rips_radius,
-                 command.rips_radius > 0.0 ? "" : " (derived: the convolution radius r)");
+    // Default μ: r, but no more than the radius whose balls hold ~50 points (a large r would make
+    // the graph huge: 1M points with r holding ~3000 points would be 3·10⁹ edges).
+    const char* derivation = "";
+    options.rips_radius = command.rips_radius;
+    if (options.rips_radius <= 0.0) {
+      const double fifty_points = suggest_radii(points).convolution_radius;
+      options.rips_radius = std::min(estimates.convolution_radius, fifty_points);
+      derivation = options.rips_radius < estimates.convolution_radius ? " (derived: B(p,mu) holds ~50 points, < r)"
+                                                                      : " (derived: the convolution radius r)";
+    }
+    std::fprintf(stderr, "[vcm] graph: Rips graph, mu = %.6g%s\n", options.rips_radius, derivation);
   }
   const Segmentation segmentation = segment(points, feature_points(estimates.features), options);
   std::fprintf(stderr, "[vcm] segmentation done (%.2f s): %lld edges, %lld peaks, %lld feature points\n",
@@ -117,7 +127,7 @@ std::function<int()> add_segment_command(CLI::App& app) {
   segment->add_option("-o,--output", command->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
   add_estimate_options(*segment, command->settings);
   CLI::Option* rips = segment->add_option("--rips-radius", command->rips_radius,
-                                          "Rips graph parameter mu: edges between points closer than mu (default: r)")
+                                          "Rips graph parameter mu: edges between points closer than mu (default: r, at most the radius holding ~50 points)")
                           ->check(CLI::PositiveNumber);
   segment->add_option("--knn-graph", command->knn_graph,
                       "Use the symmetric K-nearest-neighbour graph instead of the Rips graph")

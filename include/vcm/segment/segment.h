@@ -27,7 +27,9 @@ enum class GraphKind {
 struct SegmentOptions {
   GraphKind graph = GraphKind::Rips;
   /// μ of §8 (> 0, required for GraphKind::Rips). The CLI's default is r, the convolution
-  /// radius: B(p, r) holds tens of points, so no point is left without a neighbour (with μ = r/2,
+  /// radius, capped at the radius whose balls hold ~50 points (suggest_radii) so that the graph
+  /// stays small when r is large: B(p, μ) then holds tens of points, so no point is left without
+  /// a neighbour (with μ = r/2,
   /// ~12 neighbours, a 16k-point sample already had an isolated point, a segment of its own).
   /// An edge may cross a feature band (about r wide) near its edge, which only lifts the death
   /// of a patch from 0 to a small fraction of r.

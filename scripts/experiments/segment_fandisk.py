@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""Fandisk segmentation (paper §8, Fig. 16): scores `vcm segment` labels against the mesh's smooth
+patches and draws the figure.
+
+Usage: segment_fandisk.py SEGMENTED TRUTH DIAGRAM RADIUS FIGURE [SUMMARY]
+  SEGMENTED  `vcm segment` output (.ply or .csv with x y z edge corner geodesic_distance label)
+  TRUTH      `segment_tool patches` output: "patch border_distance" per point, same order
+  DIAGRAM    the --diagram CSV
+  RADIUS     r: the ARI is computed on the points farther than r from every patch border
+  FIGURE     PNG to write (ground truth, features, g, labels, persistence diagram)
+  SUMMARY    optional file receiving the figures as "key value" lines
+"""
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+
+def read_cloud(path):
+    """Columns of a vcm .csv or binary little-endian .ply (double and int properties)."""
+    if path.endswith(".csv"):
+        data = np.genfromtxt(path, delimiter=",", names=True)
+        return {name: data[name] for name in data.dtype.names}
+    with open(path, "rb") as f:
+        header, properties, count = [], [], 0
+        while True:
+            line = f.readline().decode("ascii").strip()
+            header.append(line)
+            if line.startswith("element vertex"):
+                count = int(line.split()[2])
+            elif line.startswith("property"):
+                _, kind, name = line.split()
+                properties.append((name, "<f8" if kind == "double" else "<i4"))
+            elif line == "end_header":
+                break
+        if "format binary_little_endian 1.0" not in header:
+            sys.exit(f"{path}: only binary little-endian PLY is read here (vcm's default)")
+        data = np.fromfile(f, dtype=np.dtype(properties), count=count)
+    return {name: data[name] for name, _ in properties}
+
+
+def adjusted_rand_index(a, b):
+    """Hubert–Arabie adjusted Rand index of two labelings."""
+    a = np.unique(a, return_inverse=True)[1]
+    b = np.unique(b, return_inverse=True)[1]
+    table = np.zeros((a.max() + 1, b.max() + 1), dtype=np.int64)
+    np.add.at(table, (a, b), 1)
+    comb = lambda x: x * (x - 1) / 2.0
+    index = comb(table).sum()
+    rows, cols = comb(table.sum(1)).sum(), comb(table.sum(0)).sum()
+    expected = rows * cols / comb(len(a))
+    maximum = (rows + cols) / 2.0
+    return 1.0 if maximum == expected else (index - expected) / (maximum - expected)
+
+
+def main():
+    if len(sys.argv) < 6:
+        sys.exit(__doc__)
+    cloud = read_cloud(sys.argv[1])
+    truth = np.loadtxt(sys.argv[2])
+    diagram = np.genfromtxt(sys.argv[3], delimiter=",", names=True)
+    radius, figure = float(sys.argv[4]), sys.argv[5]
+    patch, border = truth[:, 0].astype(int), truth[:, 1]
+    labels = cloud["label"].astype(int)
+    interior = border > radius
+    ari_interior = adjusted_rand_index(patch[interior], labels[interior])
+    ari_all = adjusted_rand_index(patch, labels)
+    summary = {
+        "points": len(labels), "patches": patch.max() + 1, "segments": labels.max() + 1,
+        "interior_points": int(interior.sum()), "ari_interior": round(ari_interior, 4), "ari_all": round(ari_all, 4),
+        "feature_points": int(((cloud["edge"] != 0) | (cloud["corner"] != 0)).sum()),
+    }
+    for key, value in summary.items():
+        print(f"{key} {value}")
+    if len(sys.argv) > 6:
+        with open(sys.argv[6], "w") as f:
+            f.writelines(f"{key} {value}\n" for key, value in summary.items())
+
+    # The figure: 60k points drawn, seen from one side, as in Fig. 16.
+    rng = np.random.default_rng(0)
+    shown = rng.choice(len(labels), size=min(60000, len(labels)), replace=False)
+    x, y, z = cloud["x"][shown], cloud["y"][shown], cloud["z"][shown]
+    colors = plt.get_cmap("tab20")
+    fig = plt.figure(figsize=(20, 5.2))
+    panels = [
+        ("(a) mesh patches (dihedral < 30°)", colors(patch[shown] % 20)),
+        ("(b) feature points (edge or corner)", np.where(((cloud["edge"] != 0) | (cloud["corner"] != 0))[shown, None],
+                                                         [[0.85, 0.1, 0.1, 1]], [[0.8, 0.8, 0.8, 1]])),
+        ("(c) g: geodesic distance to the features", plt.get_cmap("viridis")(
+            np.minimum(cloud["geodesic_distance"][shown] / np.percentile(cloud["geodesic_distance"], 99.5), 1))),
+        (f"(d) vcm segment: K = {labels.max() + 1}, ARI = {ari_interior:.3f}", colors(labels[shown] % 20)),
+    ]
+    for k, (title, color) in enumerate(panels):
+        axis = fig.add_subplot(1, 5, k + 1, projection="3d")
+        axis.scatter(x, y, z, c=color, s=0.3, linewidths=0)
+        axis.view_init(elev=25, azim=-60)
+        axis.set_title(title, fontsize=10)
+        axis.set_axis_off()
+        axis.set_box_aspect((np.ptp(x), np.ptp(y), np.ptp(z)))
+    axis = fig.add_subplot(1, 5, 5)
+    finite = np.isfinite(diagram["death"])
+    axis.scatter(diagram["birth"][finite], diagram["death"][finite], s=8, c="tab:red", label="peaks (birth, death)")
+    top = np.nanmax(diagram["birth"][np.isfinite(diagram["birth"])])
+    axis.scatter(diagram["birth"][~finite], np.zeros((~finite).sum()) - 0.05 * top, s=14, marker="^", c="tab:green",
+                 label="never dies")
+    axis.plot([0, top], [0, top], "k-", lw=0.6)
+    axis.set_xlabel("birth (g at the peak)")
+    axis.set_ylabel("death (g at the merge)")
+    axis.set_title("(e) persistence diagram of g", fontsize=10)
+    axis.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(figure, dpi=110)
+
+
+if __name__ == "__main__":
+    main()
