@@ -33,6 +33,11 @@ add_executable(segment_tool segment_tool.cpp)
 target_link_libraries(segment_tool PRIVATE vcm)
 target_compile_options(segment_tool PRIVATE -Wall -Wextra -Wpedantic)
 
+# Normals with outliers: plain VCM, δ-VCM, PCA (docs/benchmarks.md, "Outliers").
+add_executable(bench_outliers bench_outliers.cpp)
+target_link_libraries(bench_outliers PRIVATE vcm CLI11::CLI11)
+target_compile_options(bench_outliers PRIVATE -Wall -Wextra -Wpedantic)
+
 # Monte-Carlo VCM: Fig. 3 and the ray estimator against compute_vcm (docs/experiments/monte_carlo.md).
 add_executable(bench_monte_carlo bench_monte_carlo.cpp)
 target_link_libraries(bench_monte_carlo PRIVATE vcm CLI11::CLI11)

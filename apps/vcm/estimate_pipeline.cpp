@@ -10,6 +10,7 @@
 #include "vcm/estimate/default_radii.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -39,14 +40,18 @@ Kernel kernel_named(const std::string& name) {
 }
 
 // V(p) of eq. 2.1, or the δ-VCM with --robust k.
-CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points& points, double offset_radius) {
+CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points& points, double offset_radius,
+                                  double convolution_radius) {
   if (settings.robust_neighbors == 0)
     return compute_vcm(points, offset_radius, {.threads = settings.threads, .progress = progress_printer("voronoi cells")});
+  // The quadrature lattice: r/4 puts ~(4/3)π·64 ≈ 270 nodes in each B(x, r) of the offset, which
+  // the convolution sums; finer costs (r/h)³ more queries (docs/method.md, "δ-VCM").
   const RobustVcmOptions options{.neighbor_count = settings.robust_neighbors,
+                                 .grid_spacing = std::max(convolution_radius / 4.0, offset_radius / 1000.0),
                                  .threads = settings.threads,
                                  .progress = progress_printer("delta-VCM cells")};
-  std::fprintf(stderr, "[vcm] delta-VCM: distance to the measure with k = %d, quadrature lattice spacing R/40 = %.6g\n",
-               options.neighbor_count, offset_radius / 40.0);
+  std::fprintf(stderr, "[vcm] delta-VCM: distance to the measure with k = %d, quadrature lattice spacing r/4 = %.6g\n",
+               options.neighbor_count, options.grid_spacing);
   return compute_robust_vcm(points, offset_radius, options);
 }
 
@@ -141,7 +146,7 @@ EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Poi
   std::fprintf(stderr, "[vcm] R = %.6g, r = %.6g, kernel = %s%s\n", R, r, settings.kernel.c_str(),
                kernel == Kernel::Knn ? (", k = " + std::to_string(settings.neighbor_count)).c_str() : "");
 
-  const CovarianceList vcm = voronoi_covariance(settings, points, R);
+  const CovarianceList vcm = voronoi_covariance(settings, points, R, r);
   std::fprintf(stderr, "[vcm] voronoi covariance done (%.2f s)\n", seconds_since(start));
   const CovarianceList convolved = convolve(points, vcm, r,
                                             {.kernel = kernel,

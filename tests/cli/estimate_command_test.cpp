@@ -232,3 +232,46 @@ TEST_F(EstimateCommand, MinAngleSetsTheThreshold) {
 }
 
 }  // namespace
+
+namespace {
+
+// --robust K runs the δ-VCM (robust_vcm.h) and keeps the output contract; with a quarter of the
+// points as outliers in the sphere's bounding box its normals on the sphere beat the plain run's.
+TEST_F(EstimateCommand, RobustOptionResistsOutliers) {
+  std::mt19937 generator(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> box(-1.0, 1.0);
+  std::ostringstream text;
+  text.precision(17);
+  const int inliers = 1600, outliers = 400;
+  for (int i = 0; i < inliers; ++i) {
+    double x = normal(generator), y = normal(generator), z = normal(generator);
+    const double n = std::sqrt(x * x + y * y + z * z);
+    text << x / n << ' ' << y / n << ' ' << z / n << '\n';
+  }
+  for (int i = 0; i < outliers; ++i) text << box(generator) << ' ' << box(generator) << ' ' << box(generator) << '\n';
+  const std::string input = write_file("noisy.xyz", text.str());
+  // Mean angle (degrees) between the written normals and the radial direction on the inliers.
+  auto mean_error = [&](const std::string& options, const std::string& name) {
+    const std::string output = (folder_ / name).string();
+    const RunResult result = run_vcm("estimate " + input + " -o " + output + " -R 0.25 -r 0.2 " + options);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    const auto columns = read_columns(output);
+    double sum = 0.0;
+    for (int i = 0; i < inliers; ++i) {
+      const Eigen::Vector3d p(columns.at("x")[i], columns.at("y")[i], columns.at("z")[i]);
+      const Eigen::Vector3d n(columns.at("nx")[i], columns.at("ny")[i], columns.at("nz")[i]);
+      sum += std::acos(std::min(1.0, std::abs(n.dot(p.normalized())))) * 180.0 / M_PI;
+    }
+    return std::pair{sum / inliers, result.output};
+  };
+  const auto [plain, plain_log] = mean_error("", "plain.csv");
+  const auto [robust, robust_log] = mean_error("--robust 20", "robust.csv");
+  std::printf("[estimate --robust] 1600 sphere + 400 box outliers: mean normal error plain %.2f deg, --robust 20 %.2f deg\n",
+              plain, robust);
+  EXPECT_NE(robust_log.find("delta-VCM"), std::string::npos) << robust_log;
+  EXPECT_LT(robust, 0.75 * plain);
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "x.csv").string() + " --robust 1").exit_code, 1);
+}
+
+}  // namespace
