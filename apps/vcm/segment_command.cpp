@@ -3,6 +3,7 @@
 // one output row per input point: the estimate fields, geodesic_distance and label.
 #include "segment_command.h"
 
+#include "diagram_png.h"
 #include "estimate_pipeline.h"
 #include "output_paths.h"
 #include "vcm/estimate/default_radii.h"
@@ -23,7 +24,7 @@ namespace vcm::cli {
 namespace {
 
 struct SegmentCommand {
-  std::string input, output, diagram;
+  std::string input, output, diagram, diagram_plot;
   EstimateSettings settings;
   double rips_radius = 0.0;  // 0 = r
   int knn_graph = 0;         // k > 0: the k-nearest-neighbour graph instead of Rips
@@ -58,6 +59,11 @@ int run_segment(const SegmentCommand& command) {
     if (lower_extension(command.diagram) != ".csv")
       throw std::invalid_argument("--diagram: '" + command.diagram + "' must end in .csv");
     check_output_folder(command.diagram);
+  }
+  if (!command.diagram_plot.empty()) {
+    if (lower_extension(command.diagram_plot) != ".png")
+      throw std::invalid_argument("--diagram-plot: '" + command.diagram_plot + "' must end in .png");
+    check_output_folder(command.diagram_plot);
   }
   const auto start = std::chrono::steady_clock::now();
   std::unique_ptr<tbb::global_control> thread_limit;
@@ -114,6 +120,12 @@ int run_segment(const SegmentCommand& command) {
     std::fprintf(stderr, "[vcm] wrote the persistence diagram to %s (plot: scripts/plot_persistence_diagram.py)\n",
                  command.diagram.c_str());
   }
+  if (!command.diagram_plot.empty()) {
+    write_diagram_png(command.diagram_plot, segmentation.diagram.births, segmentation.diagram.deaths,
+                      segmentation.persistence_threshold);
+    std::fprintf(stderr, "[vcm] wrote the diagram plot to %s (x: birth, y: death; blue: death = birth - tau)\n",
+                 command.diagram_plot.c_str());
+  }
   std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(), seconds_since(start));
   return 0;
 }
@@ -141,6 +153,8 @@ std::function<int()> add_segment_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   segment->add_option("--diagram", command->diagram,
                       "Write the persistence diagram (peak x y z birth death prominence label) to this .csv");
+  segment->add_option("--diagram-plot", command->diagram_plot,
+                      "Draw the persistence diagram as a .png (x: birth, y: death, the line death = birth - tau)");
   return [command] { return run_segment(*command); };
 }
 

@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <iterator>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -80,6 +82,40 @@ TEST_F(SegmentCommand, EstimateFieldsPlusDistanceAndLabel) {
   ASSERT_GE(diagram.size(), 7u);
   EXPECT_EQ(diagram[0], "peak,x,y,z,birth,death,prominence,label");
   EXPECT_EQ(split(diagram[1])[5], "-inf") << "the oldest peak never dies";
+}
+
+// --diagram-plot: a PNG whose signature and IHDR say 520 × 520 RGB, whose chunks' CRCs check.
+TEST_F(SegmentCommand, DiagramPlotIsAPng) {
+  const RunResult result = run_vcm("segment " + path("cube.ply") + " -o " + path("p.csv") + kRadii + " --diagram-plot " + path("d.png"));
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  std::ifstream file(path("d.png"), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 33u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  const auto u32 = [&](std::size_t at) {
+    return (std::uint32_t(std::uint8_t(bytes[at])) << 24) | (std::uint32_t(std::uint8_t(bytes[at + 1])) << 16) |
+           (std::uint32_t(std::uint8_t(bytes[at + 2])) << 8) | std::uint32_t(std::uint8_t(bytes[at + 3]));
+  };
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+  EXPECT_EQ(u32(16), 520u);
+  EXPECT_EQ(u32(20), 520u);
+  // every chunk's CRC-32 (bitwise, independent of the writer's table-free loop order)
+  std::size_t at = 8;
+  std::vector<std::string> types;
+  while (at + 12 <= bytes.size()) {
+    const std::uint32_t length = u32(at);
+    std::uint32_t crc = 0xffffffffu;
+    for (std::size_t i = at + 4; i < at + 8 + length; ++i) {
+      crc ^= std::uint8_t(bytes[i]);
+      for (int bit = 0; bit < 8; ++bit) crc = (crc & 1u) ? (crc >> 1) ^ 0xEDB88320u : crc >> 1;
+    }
+    EXPECT_EQ(~crc, u32(at + 8 + length)) << bytes.substr(at + 4, 4);
+    types.push_back(bytes.substr(at + 4, 4));
+    at += 12 + length;
+  }
+  EXPECT_EQ(types, (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
+  EXPECT_EQ(at, bytes.size());
+  EXPECT_EQ(run_vcm("segment " + path("cube.ply") + " -o " + path("p.csv") + " --diagram-plot " + path("d.jpg")).exit_code, 1);
 }
 
 TEST_F(SegmentCommand, GivenThresholdAndGraphOptions) {
