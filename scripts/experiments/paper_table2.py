@@ -1,0 +1,106 @@
+"""Table 2 fragment: our δ∞ δ1 α1 δ′∞ δ′1 beside the paper's, and a Fig. 13-like rendering.
+Usage: paper_table2.py RUNS.txt N OUT.md OUT.csv OUT.png (RUNS: noise r variant seconds json estimate)."""
+import json
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from vcm_ply import read_ply
+
+# The paper's Table 2, copied from its text (noise, r, δ∞, δ1, α1, δ′∞, δ′1).
+PAPER = {("0", "0.05"): (0.35, 0.037, 3.25, 0.076, 0.011),
+         ("0", "0.1"): (0.118, 0.051, 0.33, 0.124, 0.016),
+         ("0.02", "0.1"): (0.226, 0.049, 1.65, 0.139, 0.020),
+         ("0.05", "0.1"): (0.220, 0.050, 2.82, 0.155, 0.025),
+         ("0.1", "0.15"): (0.271, 0.069, 3.12, 0.178, 0.036)}
+NAMES = ["δ∞", "δ1", "α1 (°)", "δ′∞", "δ′1"]
+
+
+def metrics(j):
+    d, r = j["detected_to_real"], j["real_to_detected"]
+    return (d["half_hausdorff"], d["mean_distance"], d["mean_angle_degrees"],
+            r["half_hausdorff"], r["mean_distance"])
+
+
+def fmt(x):
+    return "—" if x is None else (f"{x:.3g}" if abs(x) >= 0.01 else f"{x:.2g}")
+
+
+runs = [line.split() for line in open(sys.argv[1]) if line.strip()]
+n, out_md, out_csv, out_png = int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
+results = {}
+for noise, r, variant, secs, path, est in runs:
+    j = json.load(open(path))
+    results[(noise, r, variant)] = (metrics(j), j, float(secs), est)
+
+with open(out_csv, "w") as f:
+    f.write("noise,r,variant,points,seconds,detected,delta_inf,delta_1,alpha_1,delta_inf_prime,delta_1_prime,"
+            "paper_delta_inf,paper_delta_1,paper_alpha_1,paper_delta_inf_prime,paper_delta_1_prime\n")
+    for (noise, r, variant), (m, j, secs, _) in results.items():
+        f.write(",".join([noise, r, variant, str(n), f"{secs:.1f}", str(j["detected_to_real"]["from_count"])]
+                         + [f"{x:.6g}" for x in m] + [str(x) for x in PAPER[(noise, r)]]) + "\n")
+
+lines = []
+w = lines.append
+w("## Table 2: sharp edges of a noisy icosahedron (§7.3.1)\n")
+w(f"`bash scripts/experiments/paper_table2.sh`: a unit icosahedron (circumradius 1), {n:,} points uniform "
+  "by area (`vcm sample icosahedron --seed 1`; the same surface points at every noise level), noise "
+  "uniform in a ball of the given radius, `vcm estimate -R 20 -r r --min-angle 30 --edges-only`, "
+  "`vcm evaluate --features` against the dense sampling R of the 30 true edges (spacing = bounding-box "
+  "diagonal / 2000). D = the points with `edge` = 1, each with its direction e3. The settings are the same "
+  "on every row and were fixed before looking at the results: --min-angle 30 lies below the "
+  "icosahedron's 41.8° creases, and --edges-only (l2/l3 ≥ 4) discards the corners, as the paper says it "
+  "does (\"discarded based on the ratio between the second and third eigenvalues\"). The paper does "
+  "not give its threshold T.\n")
+if n != 100000:
+    w(f"**Reduced size: {n:,} points instead of the paper's 100,000 (EXPERIMENTS_QUICK).**\n")
+w("Ours (bold where at or below the paper's) / paper, row by row:\n")
+w("| noise | r | |D| | " + " | ".join(f"{x} ours | {x} paper" for x in NAMES) + " | seconds |")
+w("|---|---|---|" + "---|---|" * len(NAMES) + "---|")
+worse = []
+for (noise, r) in PAPER:
+    m, j, secs, _ = results[(noise, r, "edges-only")]
+    p = PAPER[(noise, r)]
+    cells = []
+    for name, ours, paper in zip(NAMES, m, p):
+        ok = ours <= paper
+        cells.append((f"**{fmt(ours)}**" if ok else fmt(ours)) + f" | {paper}")
+        if not ok:
+            worse.append((noise, r, name, ours, paper))
+    w(f"| {noise} | {r} | {j['detected_to_real']['from_count']} | " + " | ".join(cells) + f" | {secs:.0f} |")
+w("")
+w(f"{25 - len(worse)} of the 25 figures are at or below the paper's.")
+if worse:
+    w(" Above the paper's: " + "; ".join(f"noise {a}, r {b}: {c} {fmt(d)} vs {e}" for a, b, c, d, e in worse) + ".")
+w("\nThe same rows without --edges-only (D also holds the corner points, `edge` = edge_score ≥ T):\n")
+w("| noise | r | |D| | " + " | ".join(NAMES) + " |")
+w("|---|---|---|" + "---|" * len(NAMES))
+for (noise, r) in PAPER:
+    if (noise, r, "all") in results:
+        m, j, _, _ = results[(noise, r, "all")]
+        w(f"| {noise} | {r} | {j['detected_to_real']['from_count']} | " + " | ".join(fmt(x) for x in m) + " |")
+w("\n![icosahedron edges](../figures/paper_table2_icosahedron.png)\n")
+w("Fig. 13-like: detected edge points (red; --edges-only) on the icosahedron for each row, a random "
+  "subset of the cloud drawn in grey. Figures per row in `docs/experiments/paper_table2.csv`.\n")
+open(out_md, "w").write("\n".join(lines) + "\n")
+
+fig = plt.figure(figsize=(15, 3.4))
+rng = np.random.default_rng(0)
+for i, (noise, r) in enumerate(PAPER):
+    e = read_ply(results[(noise, r, "edges-only")][3])
+    x, y, z, edge = e["x"], e["y"], e["z"], e["edge"] > 0
+    ax = fig.add_subplot(1, 5, i + 1, projection="3d")
+    sub = rng.choice(len(x), size=min(len(x), 6000), replace=False)
+    ax.scatter(x[sub], y[sub], z[sub], s=0.3, c="0.75", depthshade=False)
+    ie = np.flatnonzero(edge)
+    ie = ie[rng.choice(len(ie), size=min(len(ie), 8000), replace=False)] if len(ie) else ie
+    ax.scatter(x[ie], y[ie], z[ie], s=0.5, c="red", depthshade=False)
+    ax.set_title(f"noise {noise}, r = {r}", fontsize=9)
+    ax.set_axis_off()
+    ax.view_init(elev=20, azim=30)
+    ax.set_box_aspect((1, 1, 1))
+plt.tight_layout()
+plt.savefig(out_png, dpi=110)
