@@ -108,7 +108,7 @@ TEST(MonteCarloAnalyzeNd, EigenpairsOfKnownMatrices) {
 // tilt of e1 comes from the sampling (the union of the cells in B(p,r) is a cap with a ragged
 // rim), so r is large: the cap is symmetric about p whatever its size, and the sphere's curvature
 // does not tilt e1.
-void check_hypersphere_normals(int d, int count, double convolution_radius, int direction_count, int steps_per_point) {
+void check_hypersphere_normals(int d, int count, double convolution_radius, int direction_count) {
   const PointsNd points = testing::hypersphere_points(count, d, 1.0, 100 + d);
   const ConvolveNdOptions hat{.kernel = Kernel::Hat};
   const auto worst_angle = [&](const CovarianceListNd& vcm) {
@@ -125,19 +125,33 @@ void check_hypersphere_normals(int d, int count, double convolution_radius, int 
   std::printf("[ figures  ] S^%d in R^%d, %d points, R=0.5, r=%g: normal error, rays (M=%d): max %.3f mean %.3f deg\n",
               d - 1, d, count, convolution_radius, direction_count, ray_worst, ray_mean);
   EXPECT_LT(ray_worst, 1.0);
-  if (steps_per_point == 0) return;
-  const auto [mc_worst, mc_mean] =
-      worst_angle(monte_carlo_vcm(points, 0.5, {.sample_count = steps_per_point * static_cast<std::int64_t>(count)}).vcm);
-  std::printf("[ figures  ] same, Fig. 3 (%d steps/point): max %.3f mean %.3f deg\n", steps_per_point, mc_worst, mc_mean);
-  EXPECT_LT(mc_mean, 1.0);  // Fig. 3 at this budget is noisier per cell: its mean only
 }
 
 TEST(MonteCarloAnyDimension, HypersphereNormalsWithinOneDegreeInFourDimensions) {
-  check_hypersphere_normals(4, 4000, 1.0, 128, 100);
+  check_hypersphere_normals(4, 4000, 1.0, 128);
 }
 
 TEST(MonteCarloAnyDimension, HypersphereNormalsWithinOneDegreeInFiveDimensions) {
-  check_hypersphere_normals(5, 5000, 1.1, 128, 0);
+  check_hypersphere_normals(5, 5000, 1.1, 128);
+}
+
+TEST(MonteCarloAnyDimension, PaperEstimatorConvergesToTheRayEstimateInFourDimensions) {
+  // No exact VCM in R^4: the reference is the ray estimator with many rays (both are unbiased for
+  // V(p)); Fig. 3's error must fall like 1/√N between N and 16N.
+  const PointsNd points = testing::hypersphere_points(300, 4, 1.0, 44);
+  const double radius = 0.5;
+  const CovarianceListNd reference = ray_vcm(points, radius, {.direction_count = 1024});
+  const auto error_at = [&](std::int64_t steps_per_point, std::uint64_t seed) {
+    return testing::relative_error(monte_carlo_vcm(points, radius, {.sample_count = steps_per_point * 300, .seed = seed}).vcm, reference);
+  };
+  const double coarse = error_at(100, 1), fine = error_at(1600, 2);
+  std::printf("[ figures  ] Fig. 3 in R^4, 300 points on S^3, R=0.5: error %.4f at N/#P=100, %.4f at 1600 (ratio %.2f)\n",
+              coarse, fine, coarse / fine);
+  EXPECT_GT(coarse / fine, 3.2);
+  EXPECT_LT(coarse / fine, 5.0);
+  // The constant c of error ≈ c/√(N/#P) is not derived (docs/method.md): measured 2.4–3.3 in 3D
+  // and 3.0 here. The bound states it with some room; the rate above is the check.
+  EXPECT_LT(fine, 4.0 / 40.0);
 }
 
 // Two half-hyperplanes of R^d meeting along F = {x_{d−2} = x_{d−1} = 0} at a right angle:
