@@ -55,7 +55,9 @@ struct RayVcmOptions {
 /// @param[in] points         #P by d, d >= 2, #P >= 1, finite
 /// @param[in] offset_radius  R > 0
 /// @param[in] options        M, M_c, first clips, seed, threads, progress
-/// @return #P symmetric positive semi-definite d×d matrices, entry i for points.row(i)
+/// @return #P symmetric d×d matrices, entry i for points.row(i); positive semi-definite without
+///         the control variate, and with it up to the estimator's error (its correction term is
+///         ≤ 0, so a point whose first clips miss many neighbours can come out indefinite)
 /// @throws std::invalid_argument naming the parameter if #P < 1, d < 2, a coordinate is not
 ///         finite, R <= 0, M < 1, M_c < −1 or neighbor_count < 0
 /// \see monte_carlo_vcm (Fig. 3), compute_vcm (exact, 3D), planar_vcm (exact, 2D)
@@ -63,8 +65,8 @@ struct RayVcmOptions {
                                        const RayVcmOptions& options = {});
 
 namespace detail {
-/// The M directions ray_vcm() uses for one point, M by d (unit rows), from `seed` and `stream`.
-/// Exposed for the tests.
+/// The M certified directions ray_vcm() uses for point `stream` with `seed`, M by d (unit rows):
+/// the fixed set under the first random rotation drawn from (seed, stream). Exposed for the tests.
 [[nodiscard]] Eigen::MatrixXd stratified_directions(int dimension, int direction_count, std::uint64_t seed,
                                                     std::uint64_t stream);
 }  // namespace detail
