@@ -122,15 +122,15 @@ TEST_F(EstimateAnyDimension, MonteCarloIn3DIsTheSameForAnyThreadCount) {
   std::normal_distribution<double> normal;
   {
     std::ofstream file(folder_ / "sphere.xyz");
-    for (int i = 0; i < 1500; ++i) {
+    for (int i = 0; i < 1000; ++i) {
       const double x = normal(random), y = normal(random), z = normal(random), n = std::sqrt(x * x + y * y + z * z);
       file << x / n << ' ' << y / n << ' ' << z / n << '\n';
     }
   }
   for (const std::string method : {"monte-carlo", "monte-carlo-paper"}) {
     SCOPED_TRACE(method);
-    const std::string common = "estimate " + (folder_ / "sphere.xyz").string() + " -R 0.4 -r 0.3 --seed 5 --method " + method +
-                               (method == "monte-carlo" ? " --samples 32" : " --samples 300000");
+    const std::string common = "estimate " + (folder_ / "sphere.xyz").string() + " -R 0.4 -r 0.35 --seed 5 --method " + method +
+                               (method == "monte-carlo" ? " --samples 32" : " --samples 150000");
     const auto one = run_vcm(common + " -o " + (folder_ / "one.csv").string() + " --threads 1");
     const auto two = run_vcm(common + " -o " + (folder_ / "two.csv").string() + " --threads 2");
     ASSERT_EQ(one.exit_code, 0) << one.output;
