@@ -3,10 +3,12 @@
 // Prints a Markdown table (docs/benchmarks.md, "Outliers") of the unoriented normal error on the
 // inlier points (mean and 95th percentile, degrees) and the time of each method.
 //
-//   bench_outliers [--count 20000] [--fractions 0.05,0.1,0.25] [--robust-k 20] [--pca-k 30]
-//                  [--offset-factor 2] [--lattice 4] [--mesh ../shared/data/cgal/meshes/fandisk.off]
+//   bench_outliers [--count 20000] [--fractions 0.05,0.1,0.25] [--robust-k 30] [--pca-k 30]
+//                  [--offset-factor 2] [--lattice 4]
+//                  [--r-neighbors 50] [--mesh ../shared/data/cgal/meshes/fandisk.off]
 //
-// r is derived from the clean cloud (B(p,r) holds ~50 samples, as `vcm estimate` does) and kept
+// r is derived from the clean cloud (B(p,r) holds ~r-neighbors = 50 samples, as `vcm estimate`
+// does) and kept
 // for every outlier fraction; R = offset-factor · r; the δ-VCM lattice spacing is r/lattice
 // (r/4, as `vcm estimate --robust`).
 // Shapes: the paper's icosahedron (circumradius 1) and the mesh, sampled area-uniformly.
@@ -96,14 +98,14 @@ Points with_box_outliers(const Points& inliers, double fraction, unsigned seed) 
 struct Settings {
   std::size_t count = 20000;
   std::vector<double> fractions{0.05, 0.10, 0.25};
-  int robust_k = 20, pca_k = 30;
+  int robust_k = 30, pca_k = 30, r_neighbors = 50;
   double offset_factor = 2.0, lattice = 4.0;
   std::string mesh = "../shared/data/cgal/meshes/fandisk.off";
 };
 
 void run_shape(const std::string& name, const vcm::GroundTruthSample& sample, const Settings& settings) {
   const Points& clean = sample.positions;
-  const double r = vcm::suggest_radii(clean).convolution_radius, R = settings.offset_factor * r;
+  const double r = vcm::suggest_radii(clean, settings.r_neighbors).convolution_radius, R = settings.offset_factor * r;
   std::printf("\n### %s, %lld points, R = %.4g, r = %.4g, delta-VCM k = %d (lattice r/%g), PCA k = %d\n\n", name.c_str(),
               static_cast<long long>(clean.rows()), R, r, settings.robust_k, settings.lattice, settings.pca_k);
   std::printf("| outliers | plain VCM mean / 95th (deg) | delta-VCM mean / 95th | PCA mean / 95th | time plain / delta / PCA (s) |\n");
@@ -141,6 +143,7 @@ int main(int argc, char** argv) {
   app.add_option("--fractions", settings.fractions, "Outliers, as fractions of the inliers")->delimiter(',');
   app.add_option("--robust-k", settings.robust_k, "k of the delta-VCM")->capture_default_str();
   app.add_option("--pca-k", settings.pca_k, "k of PCA")->capture_default_str();
+  app.add_option("--r-neighbors", settings.r_neighbors, "r: B(p,r) holds about this many clean samples")->capture_default_str();
   app.add_option("--offset-factor", settings.offset_factor, "R = factor * r")->capture_default_str();
   app.add_option("--lattice", settings.lattice, "delta-VCM lattice spacing = r / this")->capture_default_str();
   app.add_option("--mesh", settings.mesh, "Second shape: a triangle mesh (OFF/PLY/STL); empty to skip")->capture_default_str();
