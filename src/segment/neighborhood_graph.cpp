@@ -3,6 +3,7 @@
 
 #include "common/parallel.h"
 #include "common/validate.h"
+#include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 
 #include <tbb/parallel_sort.h>
@@ -66,13 +67,17 @@ NeighborhoodGraph rips_graph(const Points& points, double rips_radius, const Nei
   detail::validate_points(points, 0);
   check_vertex_count(points.rows(), "points");
   const KdTree tree(points);
-  // Blocks of consecutive vertices, each filled by one task: the concatenation in block order is
-  // the same for every thread count.
-  constexpr std::size_t kBlock = 128;  // for_each_index groups >= 128 blocks per task
+  // Vertices are queried in Morton order (spatial_order.h: consecutive queries share tree nodes
+  // and neighbours in cache; 1M shuffled icosahedron samples, one thread: 9.2 s CPU against
+  // 17.7 s in input order), in blocks of that order, each filled by one task; rows are then
+  // copied to their vertex's place. Every row is sorted by neighbour index, so the graph is the
+  // same for every thread count and point order.
   const std::size_t count = static_cast<std::size_t>(points.rows());
+  const std::vector<std::uint32_t> visit = detail::spatial_order(points);
+  constexpr std::size_t kBlock = 128;  // for_each_index groups >= 128 blocks per task
   const std::size_t block_count = (count + kBlock - 1) / kBlock;
   struct Block {
-    std::vector<std::int64_t> degrees;
+    std::vector<std::int64_t> starts;  // row k of the block: [starts[k], starts[k+1]) of the arrays below
     std::vector<std::int32_t> neighbors;
     std::vector<double> lengths;
   };
@@ -80,13 +85,16 @@ NeighborhoodGraph rips_graph(const Points& points, double rips_radius, const Nei
   // The kd-tree's test is its own; ask for a little more and decide |p_i − p_j| < μ here, on the
   // symmetric edge_length.
   const double query_radius = rips_radius * (1.0 + 1e-9);
+  NeighborhoodGraph graph;
+  graph.offsets.assign(count + 1, 0);
   detail::for_each_index(block_count, options.threads, nullptr, [&](std::size_t b) {
     Block& block = blocks[b];
     std::vector<Neighbor> found;
     std::vector<std::pair<std::int32_t, double>> row;
     const std::size_t end = std::min(count, (b + 1) * kBlock);
-    for (std::size_t v = b * kBlock; v < end; ++v) {
-      const Eigen::Index i = static_cast<Eigen::Index>(v);
+    block.starts.push_back(0);
+    for (std::size_t k = b * kBlock; k < end; ++k) {
+      const auto i = static_cast<Eigen::Index>(visit[k]);
       tree.within_radius(points.row(i).transpose(), query_radius, found);
       row.clear();
       for (const Neighbor& neighbor : found) {
@@ -95,29 +103,28 @@ NeighborhoodGraph rips_graph(const Points& points, double rips_radius, const Nei
         if (length < rips_radius) row.emplace_back(static_cast<std::int32_t>(neighbor.index), length);  // §8: closer than μ
       }
       std::sort(row.begin(), row.end());
-      block.degrees.push_back(static_cast<std::int64_t>(row.size()));
       for (const auto& [neighbor, length] : row) {
         block.neighbors.push_back(neighbor);
         block.lengths.push_back(length);
       }
+      block.starts.push_back(static_cast<std::int64_t>(block.neighbors.size()));
+      graph.offsets[static_cast<std::size_t>(i) + 1] = static_cast<std::int64_t>(row.size());  // degree for now
     }
   });
-  NeighborhoodGraph graph;
-  graph.offsets.assign(count + 1, 0);
-  std::size_t total = 0;
-  for (const Block& block : blocks) total += block.neighbors.size();
-  graph.neighbors.reserve(total);
-  graph.lengths.reserve(total);
-  std::size_t v = 0;
-  for (Block& block : blocks) {
-    for (const std::int64_t degree : block.degrees) {
-      graph.offsets[v + 1] = graph.offsets[v] + degree;
-      ++v;
+  for (std::size_t v = 0; v < count; ++v) graph.offsets[v + 1] += graph.offsets[v];
+  graph.neighbors.resize(static_cast<std::size_t>(graph.offsets[count]));
+  graph.lengths.resize(graph.neighbors.size());
+  detail::for_each_index(block_count, options.threads, nullptr, [&](std::size_t b) {
+    Block& block = blocks[b];
+    for (std::size_t k = b * kBlock, row = 0; row + 1 < block.starts.size(); ++k, ++row) {
+      const std::int64_t target = graph.offsets[visit[k]];
+      std::copy(block.neighbors.begin() + block.starts[row], block.neighbors.begin() + block.starts[row + 1],
+                graph.neighbors.begin() + target);
+      std::copy(block.lengths.begin() + block.starts[row], block.lengths.begin() + block.starts[row + 1],
+                graph.lengths.begin() + target);
     }
-    graph.neighbors.insert(graph.neighbors.end(), block.neighbors.begin(), block.neighbors.end());
-    graph.lengths.insert(graph.lengths.end(), block.lengths.begin(), block.lengths.end());
     block = Block{};  // release as we go: the blocks hold a second copy of the graph
-  }
+  });
   return graph;
 }
 
