@@ -42,3 +42,12 @@ target_compile_options(bench_outliers PRIVATE -Wall -Wextra -Wpedantic)
 add_executable(bench_monte_carlo bench_monte_carlo.cpp)
 target_link_libraries(bench_monte_carlo PRIVATE vcm CLI11::CLI11)
 target_compile_options(bench_monte_carlo PRIVATE -Wall -Wextra -Wpedantic)
+
+# Principal directions by CGAL's Monge jet fitting against vcm sample's ground truth, for the §6.2
+# comparisons of scripts/experiments/paper_jet.sh (Fig. 10, Fig. 11).
+add_executable(bench_jet_fitting bench_jet_fitting.cpp)
+target_link_libraries(bench_jet_fitting PRIVATE vcm CLI11::CLI11 CGAL::CGAL)
+if(TARGET CGAL::Eigen3_support)
+  target_link_libraries(bench_jet_fitting PRIVATE CGAL::Eigen3_support)
+endif()
+target_compile_options(bench_jet_fitting PRIVATE -Wall -Wextra -Wpedantic)
