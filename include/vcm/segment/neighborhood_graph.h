@@ -38,8 +38,8 @@ struct NeighborhoodGraphOptions {
 /// of length |p_i − p_j|. The distance is computed from p_i − p_j, whose norm equals that of
 /// p_j − p_i bit for bit, so the graph is exactly symmetric and does not depend on the order of
 /// the points (a permutation of the points permutes the graph). Points at identical positions are
-/// joined by an edge of length 0. Queries run in parallel on the project's kd-tree, in blocks
-/// whose results are concatenated in vertex order.
+/// joined by an edge of length 0. Queries run in parallel on the project's kd-tree, visiting the
+/// points in Morton order for cache locality; each row is then stored at its vertex.
 ///
 /// @param[in] points       #P by 3, finite, #P < 2³¹
 /// @param[in] rips_radius  μ > 0, in the units of the points (not squared)
