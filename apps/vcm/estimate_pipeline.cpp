@@ -45,12 +45,13 @@ CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points
   if (settings.robust_neighbors == 0)
     return compute_vcm(points, offset_radius, {.threads = settings.threads, .progress = progress_printer("voronoi cells")});
   // The quadrature lattice: r/4 puts ~(4/3)π·64 ≈ 270 nodes in each B(x, r) of the offset, which
-  // the convolution sums; finer costs (r/h)³ more queries (docs/method.md, "δ-VCM").
+  // the convolution sums; finer costs (r/h)³ more queries (docs/method.md, "δ-VCM"). Never finer
+  // than R/100: an isolated sample's cell ∩ ball then holds at most (4π/3)·100³ ≈ 4e6 nodes.
   const RobustVcmOptions options{.neighbor_count = settings.robust_neighbors,
-                                 .grid_spacing = std::max(convolution_radius / 4.0, offset_radius / 1000.0),
+                                 .grid_spacing = std::max(convolution_radius / 4.0, offset_radius / 100.0),
                                  .threads = settings.threads,
                                  .progress = progress_printer("delta-VCM cells")};
-  std::fprintf(stderr, "[vcm] delta-VCM: distance to the measure with k = %d, quadrature lattice spacing r/4 = %.6g\n",
+  std::fprintf(stderr, "[vcm] delta-VCM: distance to the measure with k = %d, quadrature lattice spacing max(r/4, R/100) = %.6g\n",
                options.neighbor_count, options.grid_spacing);
   return compute_robust_vcm(points, offset_radius, options);
 }
