@@ -213,17 +213,23 @@ CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius, const Ray
     const Eigen::VectorXd first_exits = first_clip_exits(directions);
     Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(dimension, dimension);
     Eigen::VectorXd y(dimension);
-    for (Eigen::Index j = 0; j < directions.rows(); ++j) {
-      const Eigen::VectorXd omega = directions.row(j).transpose();
+    // One column per direction, contiguous, so that the loop below allocates nothing.
+    const Eigen::MatrixXd columns = directions.transpose();
+    for (Eigen::Index j = 0; j < columns.cols(); ++j) {
+      const auto omega = columns.col(j);
       double t = first_exits[j];
       // Certify: if no sample is closer to y = p + tω than p, [p, y] ⊂ Vor(p) and ρ(ω) ≥ t.
       for (int round = 0; round < kMaximumCertificateRounds; ++round) {
-        y = p + t * omega;
+        y.noalias() = p + t * omega;
         const Neighbor nearest = tree.nearest(y.data());
         if (nearest.squared_distance >= t * t * (1.0 - 1e-12)) break;
-        const Eigen::VectorXd offset = points.row(nearest.index).transpose() - p;
-        const double along = omega.dot(offset);
-        const double exit = along > 0.0 ? offset.squaredNorm() / (2.0 * along) : t;
+        double along = 0.0, squared_length = 0.0;  // ω·(q − p) and |q − p|²
+        for (int k = 0; k < dimension; ++k) {
+          const double offset = points(nearest.index, k) - p[k];
+          along += omega[k] * offset;
+          squared_length += offset * offset;
+        }
+        const double exit = along > 0.0 ? squared_length / (2.0 * along) : t;
         if (!(exit < t)) break;  // rounding: y is on that bisector already
         t = exit;
       }
