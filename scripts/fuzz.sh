@@ -7,9 +7,12 @@
 #   FUZZ_SECONDS   seconds per target (default 30)
 #   FUZZ_TARGETS   formats to run (default "ply xyz csv off")
 #   FUZZ_JOBS      targets run side by side (default: the number of cores, at most 4)
+#   FUZZ_SEED      libFuzzer's -seed (default 1: the same run sequence every time, so a CI
+#                  failure can be replayed; 0 lets libFuzzer pick one)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-30}"
+seed="${FUZZ_SEED:-1}"
 targets="${FUZZ_TARGETS:-ply xyz csv off}"
 jobs="${FUZZ_JOBS:-$(nproc)}"
 [ "$jobs" -gt 4 ] && jobs=4
@@ -30,7 +33,7 @@ run_target() {
   mkdir -p "build-fuzz/corpus/$format"
   # -timeout: one input over 10 s is a hang; -rss_limit_mb: memory past 2 GiB is a finding.
   if build-fuzz/"fuzz_read_$format" "build-fuzz/corpus/$format" "fuzz/corpus/$format" "${dictionary[@]}" \
-       -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+       -max_total_time="$seconds" -seed="$seed" -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
        -artifact_prefix="build-fuzz/findings/$format-" >"build-fuzz/$format.log" 2>&1; then
     echo "[fuzz] $format: no finding in ${seconds} s ($(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/$format.log" | grep -o '[0-9]*$') runs)"
   else
