@@ -98,6 +98,29 @@ for plain in [w for w in f10 if w["label"] == "sincos"]:
     a(f"| {name} | {plain['all']:.2f} | {plain['inner']:.2f} | {plain['near']:.2f} | {banded['all']:.2f} | "
       f"{banded['inner']:.2f} | {banded['near']:.2f} | "
       f"{banded['bandrows']:.2f} | {banded['secs']:.0f} |")
+summary, pairs = [], []
+for plain in [w for w in f10 if w["label"] == "sincos"]:
+    banded = next(w for w in f10 if w["label"] == "sincos_band" and w["params"] == plain["params"])
+    pairs.append((plain, banded))
+    summary.append(f"{'VCM' if plain['method'] == 'vcm' else 'jet ' + plain['params']} {plain['near']:.2f}° → {banded['near']:.2f}°")
+a("")
+jets = [(p, b) for p, b in pairs if p["method"] == "jet"]
+vcm_pair = next(((p, b) for p, b in pairs if p["method"] == "vcm"), None)
+unbiased = all(b["near"] <= 1.5 * p["near"] for p, b in jets)
+jet_better = vcm_pair is not None and all(b["near"] < vcm_pair[1]["near"] for _, b in jets)
+text = "Near the band, without → with it: " + "; ".join(summary) + ". The paper reports jet fitting " \
+    "\"strongly biased in the direction of the oversampling\". "
+if unbiased:
+    text += ("On this noise-free cloud we do not see such a bias for these K (a degree-2 fit of exact samples "
+             "is little affected by how they are distributed). ")
+else:
+    text += "Here too jet fitting degrades near the band for some K. "
+if jet_better:
+    text += (f"Jet fitting is more accurate than the VCM here; the VCM's ball B(p, 0.055) holds ~{n * np.pi * 0.055 ** 2:.0f} "
+             "regular points, across which the curvature varies, and on the 90% set its mean is dominated by the "
+             "points within ~r of the border (Fig. 8).")
+a("")
+a(text)
 a("\n![Fig. 10](../figures/paper_fig10_band.png)\n")
 a("d1 seen from above on [0.3, 0.7]², without (top) and with (bottom) the band: estimated (red for the "
   "VCM, green for jet fitting) over the exact one (blue); band points in grey.\n")
@@ -113,6 +136,15 @@ for w in [w for w in res if w["fig"] == "fig11"]:
     sigma = w["label"].split("_")[1]
     name = "VCM " + w["params"] if w["method"] == "vcm" else "jet fitting " + w["params"]
     a(f"| {sigma} | {name} | {w['all']:.2f} | {w['krel']:.3f} | {w['secs']:.0f} |")
+f11rows = [w for w in res if w["fig"] == "fig11"]
+parts = []
+for label in sorted({w["label"] for w in f11rows}, key=lambda s: float(s.split("_")[1])):
+    v = next(w for w in f11rows if w["label"] == label and w["method"] == "vcm")
+    best = min((w for w in f11rows if w["label"] == label and w["method"] == "jet"), key=lambda w: w["all"])
+    parts.append(f"σ = {label.split('_')[1]}: VCM {v['all']:.1f}° vs best jet ({best['params']}) {best['all']:.1f}°")
+a("")
+a("Summary (mean d1 deviation): " + "; ".join(parts) + ". For reference, a direction drawn at random in the "
+  "tangent plane deviates by 45° on average.")
 a("\n![Fig. 11](../figures/paper_fig11_cylinder.png)\n")
 a("The cylinder seen along its axis (points with |z| < 0.05): d1 estimated by the VCM (red) and by jet "
   "fitting with K = 200 (blue), one row per noise level. Figures per run in `docs/experiments/paper_jet.csv`.\n")

@@ -1,5 +1,6 @@
 """Table 2 fragment: our δ∞ δ1 α1 δ′∞ δ′1 beside the paper's, and a Fig. 13-like rendering.
-Usage: paper_table2.py RUNS.txt N OUT.md OUT.csv OUT.png (RUNS: noise r variant seconds json estimate)."""
+Usage: paper_table2.py RUNS.txt N OUT.md OUT.csv OUT.png FEATURES.ply
+(RUNS: noise r variant seconds json estimate)."""
 import json
 import sys
 
@@ -25,12 +26,40 @@ def metrics(j):
             r["half_hausdorff"], r["mean_distance"])
 
 
+def vertex_diagnostic(est_path, features_path, r):
+    """α1 of D split by the distance to the icosahedron's vertices (None without SciPy)."""
+    try:
+        from scipy.spatial import cKDTree
+    except ImportError:
+        return None
+    f = read_ply(features_path)
+    R = np.column_stack([f["x"], f["y"], f["z"]])
+    Rd = np.column_stack([f["ex"], f["ey"], f["ez"]])
+    verts = []
+    for p in R[np.linalg.norm(R, axis=1) > 0.998]:  # the feature samples next to the 12 vertices
+        if all(np.linalg.norm(p - v) > 0.1 for v in verts):
+            verts.append(p)
+    verts = np.array(verts)
+    e = read_ply(est_path)
+    d = e["edge"] > 0
+    P = np.column_stack([e["x"], e["y"], e["z"]])[d]
+    E = np.column_stack([e["ex"], e["ey"], e["ez"]])[d]
+    _, nearest = cKDTree(R).query(P)
+    c = np.abs(np.sum(E * Rd[nearest], axis=1))
+    s = np.linalg.norm(np.cross(E, Rd[nearest]), axis=1)
+    ang = np.degrees(np.arctan2(s, c))
+    far = np.min(np.linalg.norm(P[:, None, :] - verts[None, :, :], axis=2), axis=1) > 2 * r
+    return dict(vertices=len(verts), boundary=int((e["boundary"] > 0).sum()), all=float(ang.mean()), far=float(ang[far].mean()),
+                near=float(ang[~far].mean()) if (~far).any() else float("nan"), share_near=float((~far).mean()))
+
+
 def fmt(x):
     return "—" if x is None else (f"{x:.3g}" if abs(x) >= 0.01 else f"{x:.2g}")
 
 
 runs = [line.split() for line in open(sys.argv[1]) if line.strip()]
 n, out_md, out_csv, out_png = int(sys.argv[2]), sys.argv[3], sys.argv[4], sys.argv[5]
+features_path = sys.argv[6]
 results = {}
 for noise, r, variant, secs, path, est in runs:
     j = json.load(open(path))
@@ -75,6 +104,32 @@ w("")
 w(f"{25 - len(worse)} of the 25 figures are at or below the paper's.")
 if worse:
     w(" Above the paper's: " + "; ".join(f"noise {a}, r {b}: {c} {fmt(d)} vs {e}" for a, b, c, d, e in worse) + ".")
+diag = {key: vertex_diagnostic(results[key + ("edges-only",)][3], features_path, float(key[1])) for key in PAPER}
+if all(v is not None for v in diag.values()):
+    w("\nWhere α1 comes from: the detected points within 2r of one of the 12 vertices, where two or "
+      "three creases meet inside B(p, r) and e3 is not the direction of either, against the others "
+      "(the same α1 as above, recomputed from the estimate and R; needs SciPy). The last column counts the "
+      "points that `vcm estimate` flagged as near an open border (the icosahedron has none: holes of the "
+      "random sampling and noise trigger it), which are never edges:\n")
+    w("| noise | r | share of D within 2r of a vertex | α1 there (°) | α1 farther than 2r (°) | α1 all (°) | points flagged boundary |")
+    w("|---|---|---|---|---|---|---|")
+    for (noise, r), v in diag.items():
+        w(f"| {noise} | {r} | {100 * v['share_near']:.1f}% | {v['near']:.2f} | {v['far']:.2f} | {v['all']:.2f} | {v['boundary']} |")
+    above = [(nz, rr) for (nz, rr, name, _, _) in worse if name.startswith("α1")]
+    fixed = [(nz, rr) for (nz, rr) in above if diag[(nz, rr)]["far"] <= PAPER[(nz, rr)][2]]
+    if above:
+        w("")
+        w("Likely reasons where we are above the paper. **α1**: the points near the vertices carry most of it; "
+          + (f"away from them α1 is at or below the paper's on {len(fixed)} of the {len(above)} rows where the "
+             "whole-set α1 is above. " if fixed else "away from them it is lower but still above the paper's. ")
+          + "The l2/l3 ≥ 4 test of --edges-only removes the corners themselves but not the points within "
+          "~r of a vertex that see two creases; the paper's own ratio and T are not given, so its D may "
+          "stop farther from the vertices. It also grows with the noise, which tilts e3 of points off the crease.")
+if any(name.startswith("δ′") for (_, _, name, _, _) in worse):
+    w("\n**δ′∞, δ′1** (R → D, completeness): with noise the edge score of the points along a crease fluctuates "
+      "(each noisy sample's cell is tilted), so D has gaps along the edges (see the figure below) and the "
+      "distance from the real edges to D grows; a lower threshold would fill the gaps at the cost of δ∞ and δ1. "
+      "We kept the one threshold for every row rather than tune it to the paper's figures.")
 w("\nThe same rows without --edges-only (D also holds the corner points, `edge` = edge_score ≥ T):\n")
 w("| noise | r | |D| | " + " | ".join(NAMES) + " |")
 w("|---|---|---|" + "---|" * len(NAMES))
@@ -83,8 +138,8 @@ for (noise, r) in PAPER:
         m, j, _, _ = results[(noise, r, "all")]
         w(f"| {noise} | {r} | {j['detected_to_real']['from_count']} | " + " | ".join(fmt(x) for x in m) + " |")
 w("\n![icosahedron edges](../figures/paper_table2_icosahedron.png)\n")
-w("Fig. 13-like: detected edge points (red; --edges-only) on the icosahedron for each row, a random "
-  "subset of the cloud drawn in grey. Figures per row in `docs/experiments/paper_table2.csv`.\n")
+w("Fig. 13-like: a random subset of the visible half of each cloud, detected edge points (--edges-only) "
+  "in red, the others in grey. Figures per row in `docs/experiments/paper_table2.csv`.\n")
 open(out_md, "w").write("\n".join(lines) + "\n")
 
 fig = plt.figure(figsize=(15, 3.4))
@@ -93,11 +148,11 @@ for i, (noise, r) in enumerate(PAPER):
     e = read_ply(results[(noise, r, "edges-only")][3])
     x, y, z, edge = e["x"], e["y"], e["z"], e["edge"] > 0
     ax = fig.add_subplot(1, 5, i + 1, projection="3d")
-    sub = rng.choice(len(x), size=min(len(x), 6000), replace=False)
-    ax.scatter(x[sub], y[sub], z[sub], s=0.3, c="0.75", depthshade=False)
-    ie = np.flatnonzero(edge)
-    ie = ie[rng.choice(len(ie), size=min(len(ie), 8000), replace=False)] if len(ie) else ie
-    ax.scatter(x[ie], y[ie], z[ie], s=0.5, c="red", depthshade=False)
+    el, az = np.radians(20), np.radians(30)
+    view = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    front = np.flatnonzero(x * view[0] + y * view[1] + z * view[2] > 0)  # the visible half of the convex shape
+    sub = front[rng.choice(len(front), size=min(len(front), 12000), replace=False)]
+    ax.scatter(x[sub], y[sub], z[sub], s=0.4, c=np.where(edge[sub], "red", "0.75"), depthshade=False)
     ax.set_title(f"noise {noise}, r = {r}", fontsize=9)
     ax.set_axis_off()
     ax.view_init(elev=20, azim=30)
