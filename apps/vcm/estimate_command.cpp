@@ -48,8 +48,7 @@ int run_estimate(const EstimateCommand& command) {
 std::function<int()> add_estimate_command(CLI::App& app) {
   auto command = std::make_shared<EstimateCommand>();
   CLI::App* estimate = app.add_subcommand("estimate", "Normals, curvatures, sharp edges and corners of every point (paper §2–§7)");
-  estimate->add_option("input", command->input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off")->required();
-  estimate->add_option("-o,--output", command->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
+  add_input_output_options(*estimate, command->input, command->output);
   add_estimate_options(*estimate, command->settings);
   add_any_dimension_options(*estimate, command->any);
   return [command] { return run_estimate(*command); };

@@ -96,6 +96,11 @@ void fill_table(const EstimateSettings& settings, const Points& points, const Co
 
 }  // namespace
 
+void add_input_output_options(CLI::App& command, std::string& input, std::string& output) {
+  command.add_option("input", input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off")->required();
+  command.add_option("-o,--output", output, "Output file: .ply (binary unless --ascii) or .csv")->required();
+}
+
 void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
   command.add_option("-R,--offset-radius", settings.offset_radius, "Offset radius R of eq. 2.1 (default: 10 r)")
       ->check(kPositive);

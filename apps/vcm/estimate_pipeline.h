@@ -33,6 +33,9 @@ struct EstimateSettings {
   bool ascii = false;               //!< ASCII PLY
 };
 
+/// Registers the INPUT positional and -o,--output, as every cloud-to-cloud subcommand takes them.
+void add_input_output_options(CLI::App& command, std::string& input, std::string& output);
+
 /// Registers every estimate option (all but INPUT and -o) on `command`, writing into `settings`.
 void add_estimate_options(CLI::App& command, EstimateSettings& settings);
 

@@ -135,8 +135,7 @@ int run_segment(const SegmentCommand& command) {
 std::function<int()> add_segment_command(CLI::App& app) {
   auto command = std::make_shared<SegmentCommand>();
   CLI::App* segment = app.add_subcommand("segment", "Estimates plus a segmentation into smooth patches (paper §8)");
-  segment->add_option("input", command->input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off")->required();
-  segment->add_option("-o,--output", command->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
+  add_input_output_options(*segment, command->input, command->output);
   add_estimate_options(*segment, command->settings);
   CLI::Option* rips = segment->add_option("--rips-radius", command->rips_radius,
                                           "Rips graph parameter mu: edges between points closer than mu (default: r, at most the radius holding ~50 points)")
