@@ -16,7 +16,8 @@ est = {l.split()[0]: l.split() for l in open(sys.argv[2]) if l.strip()}
 n = int(sys.argv[3])
 out_md, fig9_png, fig14_png = sys.argv[4:7]
 # View of each model: which axis is up, and the azimuth (degrees) about it.
-VIEWS = {"bunny00": ("y", 30), "elephant": ("y", 60), "fandisk": ("y", 35)}
+# (up axis, azimuth[, elevation]); blade is a 10 x 129 x 0.65 plate: seen from above its face.
+VIEWS = {"bunny00": ("y", 30), "elephant": ("y", 60), "fandisk": ("y", 35), "blade": ("z", 0, 60)}
 
 
 def project(P, N, up, azim, elev=20):
@@ -34,8 +35,8 @@ def render(ax, e, values, model, cmap=None, vmin=None, vmax=None, colors=None, s
     P = np.column_stack([e["x"], e["y"], e["z"]])
     P = P - P.mean(axis=0)
     N = np.column_stack([e["nx"], e["ny"], e["nz"]])
-    up, azim = VIEWS.get(model, ("z", 30))
-    u, v, depth, facing = project(P, N, up, azim)
+    up, azim, *elevation = VIEWS.get(model, ("z", 30))
+    u, v, depth, facing = project(P, N, up, azim, *elevation)
     # Painter's order; back-facing points (normals are oriented away from the centroid) are dropped.
     keep = np.flatnonzero(facing > -0.1)
     keep = keep[np.argsort(depth[keep])]
@@ -57,8 +58,8 @@ a("`bash scripts/experiments/paper_real.sh`. The paper's Horse, Max Planck, Caes
   "and `vcm estimate` with its defaults (r such that B(p, r) holds ~50 points, R = 10 r, --min-angle 30). "
   "Renderings: orthographic views of the points whose (outward) normal faces the viewer, drawn back to "
   "front.\n")
-if n != 100000:
-    a(f"**Reduced size: {n:,} points instead of 100,000 (EXPERIMENTS_QUICK).**\n")
+if n != 200000:
+    a(f"**Reduced size: {n:,} points instead of 200,000 (EXPERIMENTS_QUICK).**\n")
 a("| model | points | R, r (derived) | seconds | vcm estimate's counts | edges vs the mesh's sharp edges (> 30°), distance r |")
 a("|---|---|---|---|---|---|")
 for model, row in est.items():
@@ -70,7 +71,7 @@ for model, row in est.items():
                  f"({ed['real']} real edge points)")
     a(f"| {model} | {n:,} | {row[2]} | {float(row[1]):.0f} | {row[6].replace('_', ' ')} | {score} |")
 a("")
-a("The last column is meaningful for the CAD model (fandisk) only: on the smooth scans the mesh's edges "
+a("The last column is meaningful for the CAD models (fandisk, blade) only: on the smooth scans the mesh's edges "
   "of dihedral angle > 30° are artefacts of the tessellation, not features of the surface.\n")
 curv = [m for k, m in runs if k == "curvature"]
 feat = [m for k, m in runs if k == "features"]

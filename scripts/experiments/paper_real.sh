@@ -2,7 +2,7 @@
 # scripts/experiments/paper_real.sh — the paper's Fig. 9 (mean absolute curvature κ1 + κ2 of real
 # models) and Figs. 1 / 14 (sharp features of real models) on the meshes of /work/shared/data
 # (the paper's Horse, Max Planck, Caesar and Bimba scans are not available here): each mesh sampled
-# uniformly by area with 100k points (`vcm sample MESH`), `vcm estimate` with its default radii
+# uniformly by area with 200k points (the issue's size) (`vcm sample MESH`), `vcm estimate` with its default radii
 # (r: B(p, r) holds ~50 points; R = 10 r) and threshold (--min-angle 30); for the CAD model the
 # detected edges are scored against the mesh's sharp edges (dihedral angle > 30°).
 # Writes docs/experiments/paper_real.md, docs/figures/paper_fig9_curvature.png,
@@ -11,9 +11,9 @@
 # Environment: DATA [/work/shared/data/cgal/meshes]
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 data="${DATA:-/work/shared/data/cgal/meshes}"
-n=$(scale 100000)
+n=$(scale 200000)
 : >"$work/runs.txt"
-for spec in curvature:bunny00 curvature:elephant features:fandisk features:bunny00; do
+for spec in curvature:bunny00 curvature:elephant features:fandisk features:blade; do
   kind=${spec%%:*}; model=${spec#*:}
   mesh="$data/$model.off"
   [[ -f "$mesh" ]] || { echo "paper_real.sh: no $mesh, skipped" >&2; continue; }
