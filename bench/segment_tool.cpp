@@ -5,9 +5,10 @@
 //       ToMATo (persistence_clustering) of the function in DENSITY (one value per line) on the
 //       graph in GRAPH ("V E" then E lines "i j"; lengths unused), τ = TAU (or "auto"), ties
 //       by vertex index; writes one label per line to LABELS and "K tau" on stdout.
-//   segment_tool rips CLOUD MU COLUMN GRAPH DENSITY
+//   segment_tool rips CLOUD MU COLUMN GRAPH DENSITY [CAP]
 //       The Rips graph of parameter MU on the cloud (any format of read_point_cloud) and its
-//       column COLUMN (e.g. geodesic_distance from `vcm segment`), with ties broken as
+//       column COLUMN (e.g. geodesic_distance from `vcm segment`), capped at CAP if given
+//       (min(COLUMN, CAP): what segment() clusters with SegmentOptions::distance_cap), ties broken as
 //       segment() breaks them (by position) and turned into tiny strict decrements, so that
 //       any program sees the same strict order; writes GRAPH and DENSITY in the formats above.
 //   segment_tool patches MESH ANGLE CLOUD LABELS
@@ -62,13 +63,13 @@ int cluster(const std::string& graph_path, const std::string& density_path, cons
 }
 
 int rips(const std::string& cloud_path, double mu, const std::string& column, const std::string& graph_path,
-         const std::string& density_path) {
+         const std::string& density_path, double cap) {
   const PointCloud cloud = read_point_cloud(cloud_path);
   Eigen::Index index = -1;
   for (std::size_t c = 0; c < cloud.extra_names.size(); ++c)
     if (cloud.extra_names[c] == column) index = static_cast<Eigen::Index>(c);
   if (index < 0) throw std::runtime_error(cloud_path + ": no column '" + column + "'");
-  const Eigen::VectorXd g = cloud.extra_values.col(index);
+  const Eigen::VectorXd g = cloud.extra_values.col(index).cwiseMin(cap);
   const NeighborhoodGraph graph = rips_graph(cloud.positions, mu);
   // Strict values in the order of decreasing_order(g, &positions): within a run of equal values x
   // followed by y < x, the k-th gets x − k (x − y) / (2 n); the last run steps by 1e-9.
@@ -112,7 +113,9 @@ int main(int argc, char** argv) {
   try {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.size() == 5 && args[0] == "cluster") return cluster(args[1], args[2], args[3], args[4]);
-    if (args.size() == 6 && args[0] == "rips") return rips(args[1], std::stod(args[2]), args[3], args[4], args[5]);
+    if ((args.size() == 6 || args.size() == 7) && args[0] == "rips")
+      return rips(args[1], std::stod(args[2]), args[3], args[4], args[5],
+                  args.size() == 7 ? std::stod(args[6]) : std::numeric_limits<double>::infinity());
     if (args.size() == 5 && args[0] == "patches") return patches(args[1], std::stod(args[2]), args[3], args[4]);
     std::fprintf(stderr, "usage: segment_tool cluster GRAPH DENSITY TAU|auto LABELS\n"
                          "       segment_tool rips CLOUD MU COLUMN GRAPH DENSITY\n"

@@ -7,7 +7,8 @@ be identical (labels equal, and both number clusters by decreasing birth).
 Cases: random geometric graphs with bumpy random functions (several radii, seeds and thresholds,
 including vcm's automatic τ), and the real §8 function g (geodesic distance to the features) of
 `vcm segment` on a sampled cube, exported with `segment_tool rips` (ties of g broken as vcm
-breaks them, then made strict so that both programs see one order).
+breaks them, then made strict so that both programs see one order), plain and capped at 5 μ as
+`vcm segment` clusters it by default (min(g, 5r), with μ = r).
 
 Usage: compare_tomato_gudhi.py BUILD_DIR [EXTRA_SEGMENTED_CLOUD MU ...]
 Installs nothing: needs python3-gudhi and python3-numpy (scripts/install-deps.sh).
@@ -114,10 +115,13 @@ def main():
                 subprocess.run([vcm, "sample", "cube", "-n", "20000", "--seed", "3", "-o", sample], check=True, capture_output=True)
                 subprocess.run([vcm, "segment", sample, "-o", cloud, "-R", "0.5", "-r", "0.12"], check=True, capture_output=True)
             graph, values = os.path.join(work, "g_graph.txt"), os.path.join(work, "g_density.txt")
-            subprocess.run([tool, "rips", cloud, repr(mu), "geodesic_distance", graph, values], check=True, capture_output=True)
-            n, edges = read_graph(graph)
-            density = np.loadtxt(values)
-            failures += compare(f"g of {os.path.basename(cloud)} (mu {mu})", tool, work, n, edges, density, (None, 0.05, 0.3))
+            for cap in (None, 5 * mu):
+                subprocess.run([tool, "rips", cloud, repr(mu), "geodesic_distance", graph, values] +
+                               ([] if cap is None else [repr(cap)]), check=True, capture_output=True)
+                n, edges = read_graph(graph)
+                density = np.loadtxt(values)
+                name = f"{'g' if cap is None else f'min(g, {cap:.3g})'} of {os.path.basename(cloud)} (mu {mu})"
+                failures += compare(name, tool, work, n, edges, density, (None, 0.05, 0.3) if cap is None else (None, 0.01, 0.05))
     print("all partitions identical" if failures == 0 else f"{failures} comparisons differ")
     sys.exit(1 if failures else 0)
 

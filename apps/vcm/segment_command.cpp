@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -29,6 +30,7 @@ struct SegmentCommand {
   double rips_radius = 0.0;  // 0 = r
   int knn_graph = 0;         // k > 0: the k-nearest-neighbour graph instead of Rips
   double persistence = -1.0;  // < 0: from the largest gap of the diagram
+  double distance_cap = 0.0;  // 0 = 5r; inf = no cap
   int min_size = 0;
 };
 
@@ -77,7 +79,9 @@ int run_segment(const SegmentCommand& command) {
 
   // §8: the graph, g = distance to the feature points (edge or corner), ToMATo on g.
   const auto segment_start = std::chrono::steady_clock::now();
-  SegmentOptions options{.persistence_threshold = command.persistence >= 0.0 ? command.persistence
+  SegmentOptions options{.distance_cap = command.distance_cap > 0.0 ? command.distance_cap
+                                                                    : 5.0 * estimates.convolution_radius,
+                         .persistence_threshold = command.persistence >= 0.0 ? command.persistence
                                                                              : std::numeric_limits<double>::quiet_NaN(),
                          .min_cluster_size = command.min_size,
                          .threads = command.settings.threads};
@@ -98,6 +102,8 @@ int run_segment(const SegmentCommand& command) {
     }
     std::fprintf(stderr, "[vcm] graph: Rips graph, mu = %.6g%s\n", options.rips_radius, derivation);
   }
+  std::fprintf(stderr, "[vcm] clustering min(g, sigma), sigma = %.6g%s\n", options.distance_cap,
+               command.distance_cap > 0.0 ? "" : " (derived: 5 r)");
   const Segmentation segmentation = segment(points, feature_points(estimates.features), options);
   std::fprintf(stderr, "[vcm] segmentation done (%.2f s): %lld edges, %lld peaks, %lld feature points\n",
                seconds_since(segment_start), static_cast<long long>(segmentation.edge_count),
@@ -147,6 +153,15 @@ std::function<int()> add_segment_command(CLI::App& app) {
                       "Persistence threshold tau: a patch survives when its prominence in g exceeds tau "
                       "(default: from the largest gap of the diagram)")
       ->check(CLI::NonNegativeNumber);
+  segment->add_option("--distance-cap", command->distance_cap,
+                      "Cluster min(g, SIGMA): patches joined by a path farther than SIGMA from every feature merge "
+                      "(default: 5 r; inf: plain g as in the paper)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            const double value = std::strtod(text.c_str(), nullptr);
+            return value > 0.0 ? std::string() : "must be > 0 or inf, got " + text;
+          },
+          "POSITIVE or inf"));
   segment->add_option("--min-size", command->min_size,
                       "Merge segments of fewer points into the neighbour they share most edges with (default: 0, off)")
       ->check(CLI::NonNegativeNumber);

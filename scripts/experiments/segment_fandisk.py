@@ -107,9 +107,9 @@ def main():
     axis.scatter(diagram["birth"][~finite], np.zeros((~finite).sum()) - 0.05 * top, s=14, marker="^", c="tab:green",
                  label="never dies")
     axis.plot([0, top], [0, top], "k-", lw=0.6)
-    axis.set_xlabel("birth (g at the peak)")
-    axis.set_ylabel("death (g at the merge)")
-    axis.set_title("(e) persistence diagram of g", fontsize=10)
+    axis.set_xlabel("birth (min(g, σ) at the peak)")
+    axis.set_ylabel("death (min(g, σ) at the merge)")
+    axis.set_title("(e) persistence diagram of min(g, σ)", fontsize=10)
     axis.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     fig.savefig(figure, dpi=110)

@@ -123,6 +123,14 @@ TEST_F(SegmentCommand, GivenThresholdAndGraphOptions) {
   RunResult result = run_vcm("segment " + path("cube.ply") + " -o " + path("one.ply") + kRadii + " --persistence 100");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("segments K = 1, persistence threshold tau = 100 (given)"), std::string::npos) << result.output;
+  // The default cap is printed; "inf" clusters the plain g (§8 as written): both give the 6 faces.
+  result = run_vcm("segment " + path("cube.ply") + " -o " + path("capped.csv") + kRadii);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("sigma = 0.75 (derived: 5 r)"), std::string::npos) << result.output;
+  result = run_vcm("segment " + path("cube.ply") + " -o " + path("plain.csv") + kRadii + " --distance-cap inf");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_NE(result.output.find("sigma = inf\n"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("segments K = 6,"), std::string::npos) << result.output;
   result = run_vcm("segment " + path("cube.ply") + " -o " + path("knn.csv") + kRadii + " --knn-graph 10");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("segments K = 6,"), std::string::npos) << result.output;
@@ -135,6 +143,8 @@ TEST_F(SegmentCommand, ExitCodes) {
   const std::string input = path("cube.ply");
   EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --persistence -1").exit_code, 1);
   EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --rips-radius 0").exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --distance-cap 0").exit_code, 1);
+  EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --distance-cap nan").exit_code, 1);
   EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --rips-radius 0.1 --knn-graph 5").exit_code, 1);
   EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.csv") + " --diagram " + path("d.txt")).exit_code, 1);
   EXPECT_EQ(run_vcm("segment " + input + " -o " + path("x.txt")).exit_code, 1);

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -75,6 +76,12 @@ TEST(SegmentPipeline, CubeHasSixPatches) {
   EXPECT_GT(rips.persistence_threshold, 0.05) << "the gap separates faces (prominence ~0.9) from noise";
   const Segmentation knn = segment(sample.positions, flags, {.graph = GraphKind::Knn, .neighbor_count = 10});
   expect_patches(knn, patch, sample.feature_distances, 2 * r, 6);
+  // The CLI's default cap, σ = 5r: the same patches, every finite prominence at most σ.
+  const Segmentation capped = segment(sample.positions, flags, {.rips_radius = r, .distance_cap = 5 * r});
+  expect_patches(capped, patch, sample.feature_distances, 2 * r, 6);
+  const Eigen::VectorXd prominences = capped.diagram.prominences();
+  for (const double p : prominences)
+    if (std::isfinite(p)) EXPECT_LE(p, 5 * r);
   // g is 0 on the features and grows to about 1 − (band half-width) at the face centres.
   EXPECT_EQ((rips.geodesic_distances.array() == 0).count(), flags.sum());
   EXPECT_GT(rips.geodesic_distances.maxCoeff(), 0.8);
@@ -87,6 +94,8 @@ TEST(SegmentPipeline, IcosahedronHasTwentyPatches) {
   const Eigen::VectorXi flags = detect_features(sample.positions, R, r);
   const Segmentation segmentation = segment(sample.positions, flags, {.rips_radius = r});
   expect_patches(segmentation, patches_by_normal(sample), sample.feature_distances, 2 * r, 20);
+  const Segmentation capped = segment(sample.positions, flags, {.rips_radius = r, .distance_cap = 5 * r});
+  expect_patches(capped, patches_by_normal(sample), sample.feature_distances, 2 * r, 20);
 }
 
 // A cylinder of radius 0.5 around z, |z| <= 0.6, closed by two discs, uniform by area; patch 0
@@ -113,8 +122,10 @@ TEST(SegmentPipeline, CappedCylinderHasThreePatches) {
       patch[i] = top ? 1 : 2, border[i] = radius - rho;
     }
   }
-  const Segmentation segmentation = segment(points, detect_features(points, R, r), {.rips_radius = r});
+  const Eigen::VectorXi flags = detect_features(points, R, r);
+  const Segmentation segmentation = segment(points, flags, {.rips_radius = r});
   expect_patches(segmentation, patch, border, 2 * r, 3);
+  expect_patches(segment(points, flags, {.rips_radius = r, .distance_cap = 5 * r}), patch, border, 2 * r, 3);
 }
 
 // No features at all: g = +inf everywhere, and each connected component is one segment.
@@ -176,6 +187,49 @@ TEST(SegmentPipeline, StableUnderThreadsAndPointOrder) {
   EXPECT_EQ(interior_differences, 0);
 }
 
+// SegmentOptions::distance_cap on a plane [0,2]×[0,1] cut at x = 1 by a band of feature points:
+// with a feature-free gap of width 0.3 in the band, the two halves meet at a saddle of g ≈ 0.15
+// (the gap's centre); capping g below that merges them, capping above it or not at all does not,
+// and a band without a gap is never bridged (its saddle is g = 0).
+TEST(SegmentPipeline, DistanceCapMergesAcrossFeatureGapsWiderThanTwiceTheCap) {
+  const double spacing = 0.01, gap = 0.3;
+  std::vector<Eigen::Vector3d> grid;
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 100; ++j) grid.emplace_back(i * spacing, j * spacing, 0.0);
+  Points points(static_cast<Eigen::Index>(grid.size()), 3);
+  for (std::size_t i = 0; i < grid.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = grid[i];
+  Eigen::VectorXi band(points.rows()), band_with_gap(points.rows());
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    band[i] = std::abs(points(i, 0) - 1.0) < 1.5 * spacing;
+    band_with_gap[i] = band[i] && std::abs(points(i, 1) - 0.5) > gap / 2;
+  }
+  const auto segments = [&](const Eigen::VectorXi& flags, double cap) {
+    return segment(points, flags, {.rips_radius = 2 * spacing, .distance_cap = cap, .persistence_threshold = 0.05});
+  };
+  const double no_cap = std::numeric_limits<double>::infinity();
+  const Segmentation uncapped = segments(band_with_gap, no_cap);
+  EXPECT_EQ(uncapped.cluster_count, 2);
+  const Eigen::VectorXd prominences = uncapped.diagram.prominences();
+  // The younger half: its peak, (0 or 2, 0.5) at graph distance ~1.05 from the band's ends,
+  // minus the saddle, ~0.15 at the gap's centre.
+  double largest = 0.0;
+  for (const double p : prominences)
+    if (std::isfinite(p)) largest = std::max(largest, p);
+  EXPECT_GT(largest, 0.8);
+  EXPECT_LT(largest, 1.0);
+  EXPECT_EQ(segments(band_with_gap, 0.1).cluster_count, 1) << "cap 0.1 < saddle 0.15: one patch";
+  EXPECT_EQ(segments(band_with_gap, 0.3).cluster_count, 2) << "cap 0.3: prominence 0.3 − 0.15 > τ";
+  EXPECT_EQ(segments(band, 0.1).cluster_count, 2) << "a closed band keeps the halves apart";
+  const Segmentation capped = segments(band, 0.1);
+  const int left = capped.labels[0];  // point 0 is (0, 0)
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    if (points(i, 0) < 0.95) EXPECT_EQ(capped.labels[i], left) << i;
+    if (points(i, 0) > 1.05) EXPECT_NE(capped.labels[i], left) << i;
+  }
+  EXPECT_EQ(capped.geodesic_distances, segments(band, no_cap).geodesic_distances)
+      << "g itself is never capped";
+}
+
 TEST(SegmentPipeline, RejectsBadArguments) {
   const Points points = testing::sphere_points(100, 1.0, 1);
   EXPECT_THROW((void)segment(points, Eigen::VectorXi::Zero(99), {.rips_radius = 0.1}), std::invalid_argument);
@@ -184,6 +238,9 @@ TEST(SegmentPipeline, RejectsBadArguments) {
                std::invalid_argument);
   EXPECT_THROW((void)segment(points, Eigen::VectorXi::Zero(100), {.rips_radius = 0.1, .persistence_threshold = -1}),
                std::invalid_argument);
+  for (const double cap : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()})
+    EXPECT_THROW((void)segment(points, Eigen::VectorXi::Zero(100), {.rips_radius = 0.1, .distance_cap = cap}),
+                 std::invalid_argument);
 }
 
 }  // namespace
