@@ -1,13 +1,15 @@
 // src/voronoi/delaunay_neighbors.cpp — see include/vcm/voronoi/delaunay_neighbors.h.
 //
-// Steps: (1) group bit-identical rows by a lexicographic sort; (2) triangulate the representatives
-// with CGAL (parallel insertion with a spatial lock grid when more than one thread runs);
+// Steps: (1) group bit-identical rows by a lexicographic sort; (2) triangulate the representatives,
+// centred and perturbed by 1e-9 of their nearest-neighbour distance (see the header), with CGAL
+// (parallel insertion with a spatial lock grid when more than one thread runs);
 // (3) count every vertex's neighbours from the cells (Euler), then walk the stars in parallel and
 // write each list straight to its row; (4) copy the lists of duplicated sites to their copies.
 #include "vcm/voronoi/delaunay_neighbors.h"
 
 #include "common/parallel.h"
 #include "common/validate.h"
+#include "vcm/spatial/kd_tree.h"
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
@@ -25,6 +27,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <iterator>
 #include <memory>
 #include <stdexcept>
@@ -103,13 +106,74 @@ Sites group_duplicates(const Points& points) {
   return sites;
 }
 
+// A number in [−1, 1) that depends only on the bits of (x, y, z) and on the axis: the direction of
+// a site's perturbation, the same whatever the row order (SplitMix64's finaliser as the mixer).
+double coordinate_hash(const Eigen::RowVector3d& point, int axis) {
+  const auto mix = [](std::uint64_t x) {
+    x ^= x >> 30;
+    x *= 0xbf58476d1ce4e5b9ULL;
+    x ^= x >> 27;
+    x *= 0x94d049bb133111ebULL;
+    return x ^ (x >> 31);
+  };
+  std::uint64_t hash = mix(static_cast<std::uint64_t>(axis) + 0x9e3779b97f4a7c15ULL);
+  for (int k = 0; k < 3; ++k) {
+    const double coordinate = point[k] == 0.0 ? 0.0 : point[k];  // -0.0 and 0.0 are one site
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &coordinate, sizeof bits);
+    hash = mix(hash ^ bits);
+  }
+  return static_cast<double>(hash >> 11) * 0x1.0p-52 - 1.0;
+}
+
+// The positions CGAL triangulates (see delaunay_neighbors() in the header): each site minus the
+// centre of the bounding box, plus kRelativePerturbation times its distance to the nearest other
+// site along a coordinate-hashed direction.
+constexpr double kRelativePerturbation = 1e-9;
+
+std::vector<std::pair<Kernel::Point_3, Eigen::Index>> perturbed_sites(const Points& points,
+                                                                      const std::vector<Eigen::Index>& representatives) {
+  const std::size_t site_count = representatives.size();
+  Points sites(static_cast<Eigen::Index>(site_count), 3);
+  for (std::size_t k = 0; k < site_count; ++k) sites.row(static_cast<Eigen::Index>(k)) = points.row(representatives[k]);
+  std::vector<double> nearest_distance(site_count, 0.0);
+  if (site_count > 1) {
+    const KdTree tree(sites);
+    tbb::enumerable_thread_specific<std::vector<Neighbor>> scratch;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, site_count, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+      std::vector<Neighbor>& found = scratch.local();
+      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+        tree.nearest(sites.row(static_cast<Eigen::Index>(k)).transpose(), 2, found);
+        for (const Neighbor& neighbor : found)
+          if (neighbor.index != static_cast<Eigen::Index>(k)) nearest_distance[k] = std::sqrt(neighbor.squared_distance);
+      }
+    });
+  }
+  const Eigen::RowVector3d centre =
+      site_count > 0 ? Eigen::RowVector3d(0.5 * (sites.colwise().minCoeff() + sites.colwise().maxCoeff()))
+                     : Eigen::RowVector3d::Zero();
+  std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input(site_count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, site_count, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      const Eigen::RowVector3d site = sites.row(static_cast<Eigen::Index>(k));
+      const double size = std::isfinite(nearest_distance[k]) ? kRelativePerturbation * nearest_distance[k] : 0.0;
+      Eigen::RowVector3d moved = site - centre;
+      for (int axis = 0; axis < 3; ++axis) moved[axis] += size * coordinate_hash(site, axis);
+      input[k] = {Kernel::Point_3(moved[0], moved[1], moved[2]), representatives[k]};
+    }
+  });
+  return input;
+}
+
 #ifdef CGAL_LINKED_WITH_TBB
 // The lock grid needs a box of positive, finite extent on every axis (CGAL divides by it): a flat
 // axis gets the largest extent, and an unusable box (single point, overflow) disables the grid.
-std::unique_ptr<Delaunay::Lock_data_structure> make_lock_grid(const Points& points) {
-  if (points.rows() == 0) return nullptr;
-  const Eigen::RowVector3d low = points.colwise().minCoeff();
-  const Eigen::RowVector3d high = points.colwise().maxCoeff();
+std::unique_ptr<Delaunay::Lock_data_structure> make_lock_grid(const std::vector<std::pair<Kernel::Point_3, Eigen::Index>>& sites) {
+  if (sites.empty()) return nullptr;
+  CGAL::Bbox_3 box = sites.front().first.bbox();
+  for (const auto& site : sites) box += site.first.bbox();
+  const Eigen::RowVector3d low(box.xmin(), box.ymin(), box.zmin());
+  const Eigen::RowVector3d high(box.xmax(), box.ymax(), box.zmax());
   const double largest = (high - low).maxCoeff();
   if (!(largest > 0.0) || !std::isfinite(largest)) return nullptr;
   Eigen::RowVector3d box_low = low, box_high = high;
@@ -285,21 +349,16 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
 
     // (2) Range insertion of (point, row) pairs: CGAL spatially sorts them, then inserts the first
     // ones (until dimension 3) sequentially and the rest in parallel under the lock grid.
+    std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input = perturbed_sites(points, sites.representatives);
+    sites.representatives = {};
 #ifdef CGAL_LINKED_WITH_TBB
-    const std::unique_ptr<Delaunay::Lock_data_structure> lock_grid =
-        concurrency > 1 ? make_lock_grid(points) : nullptr;
+    const std::unique_ptr<Delaunay::Lock_data_structure> lock_grid = concurrency > 1 ? make_lock_grid(input) : nullptr;
     Delaunay triangulation(Kernel(), lock_grid.get());  // no lock grid: sequential insertion
 #else
     Delaunay triangulation;
 #endif
-    {
-      std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input;
-      input.reserve(site_count);
-      for (const Eigen::Index row : sites.representatives)
-        input.emplace_back(Kernel::Point_3(points(row, 0), points(row, 1), points(row, 2)), row);
-      sites.representatives = {};
-      triangulation.insert(input.begin(), input.end());
-    }
+    triangulation.insert(input.begin(), input.end());
+    input = {};
     if (triangulation.number_of_vertices() != site_count)
       throw std::logic_error("delaunay_neighbors: CGAL kept " + std::to_string(triangulation.number_of_vertices()) +
                              " of " + std::to_string(site_count) + " distinct sites");

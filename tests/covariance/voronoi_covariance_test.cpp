@@ -127,6 +127,18 @@ TEST(VoronoiCovariance, MatchesReferenceOnCubeSurfaceWithDuplicates) {
   }
 }
 
+// Near-duplicates: copies moved by 1e-11 and 1e-6. The triangulation perturbs each site by 1e-9
+// of its nearest-neighbour distance (delaunay_neighbors.h), so the bisector of a close pair keeps
+// its direction; a perturbation of fixed size would turn it at random and lose neighbours.
+TEST(VoronoiCovariance, MatchesReferenceWithNearDuplicates) {
+  const Points points = testing::cube_surface_points(70, 1.0, 14);
+  Points near_copies(points.rows() + 10, 3);
+  near_copies << points, points.topRows(10);
+  for (Eigen::Index k = 0; k < 10; ++k)
+    near_copies.row(points.rows() + k) += (k < 5 ? 1e-11 : 1e-6) * Eigen::RowVector3d(1.0, -2.0, 1.5);
+  expect_matches_reference(near_copies, 0.8, "near_duplicates");
+}
+
 // The two cell constructions are independent (global triangulation vs. local certificate) and
 // must give the same cells, here on clouds too large for the slow reference.
 TEST(VoronoiCovariance, DelaunayAndCertifiedCellsAgree) {

@@ -225,29 +225,28 @@ TEST(DelaunayNeighbors, CoplanarCloudGivesPlanarDelaunay) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Points points(30, 3);
   for (Eigen::Index i = 0; i < points.rows(); ++i) points.row(i) << uniform(generator), uniform(generator), 2.5;
-  EXPECT_EQ(checked_edges(points, delaunay_neighbors(points)), brute_force_delaunay_2(points));
+  // The sites are perturbed into a thin 3D cloud (delaunay_neighbors.h): every 2D Delaunay edge is
+  // listed, and the extra edges (through flat tetrahedra) cannot cut a cell.
+  const EdgeSet edges = checked_edges(points, delaunay_neighbors(points));
+  for (const Edge& edge : brute_force_delaunay_2(points)) EXPECT_TRUE(edges.count(edge)) << edge.first << "-" << edge.second;
 }
 
-// A square grid (dimension 2, four co-circular points per square): the four axis neighbours
-// (positive-area facets) are listed, plus exactly one diagonal per square (CGAL's symbolic
-// perturbation picks it; its bisector only touches the prism cell along an edge).
-TEST(DelaunayNeighbors, PlanarGridListsAxisNeighboursAndOneDiagonalPerSquare) {
+// A square grid (coplanar, four co-circular points per square): the four axis neighbours
+// (positive-area facets) are listed; the perturbed sites add diagonals and other edges of the
+// perturbed hull, whose bisectors only touch or miss the prism cell.
+TEST(DelaunayNeighbors, PlanarGridListsEveryAxisNeighbour) {
   const int side = 7;
   const double spacing = 0.5;
   const Points points = testing::planar_grid(side, spacing);
   const DelaunayNeighbors result = delaunay_neighbors(points);
   const EdgeSet edges = checked_edges(points, result);
-  EXPECT_EQ(edges.size(), static_cast<std::size_t>(2 * side * (side - 1) + (side - 1) * (side - 1)));
   std::size_t axis_edges = 0;
-  for (const auto& [a, b] : edges) {
-    const double distance = (points.row(a) - points.row(b)).norm();
-    EXPECT_LT(distance, spacing * std::sqrt(2.0) * (1 + 1e-12));
-    axis_edges += distance < spacing * (1 + 1e-12);
-  }
+  for (const auto& [a, b] : edges) axis_edges += (points.row(a) - points.row(b)).norm() < spacing * (1 + 1e-12);
   EXPECT_EQ(axis_edges, static_cast<std::size_t>(2 * side * (side - 1)));
 }
 
-// Exactly collinear points (dimension 1), in shuffled order: predecessor and successor.
+// Exactly collinear points, in shuffled order: predecessor and successor are listed (the
+// perturbed sites are a thin 3D cloud, so other points may be listed as well).
 TEST(DelaunayNeighbors, CollinearPointsListTheirTwoNeighboursOnTheLine) {
   const int count = 20;
   std::vector<int> steps(count);
@@ -260,10 +259,9 @@ TEST(DelaunayNeighbors, CollinearPointsListTheirTwoNeighboursOnTheLine) {
   checked_edges(points, result);
   for (int i = 0; i < count; ++i) {
     SCOPED_TRACE(i);
-    std::vector<Eigen::Index> expected;
+    const std::vector<Eigen::Index> listed = neighbors_of(result, i);
     for (int j = 0; j < count; ++j)
-      if (std::abs(steps[j] - steps[i]) == 1) expected.push_back(j);
-    EXPECT_EQ(neighbors_of(result, i), expected);
+      if (std::abs(steps[j] - steps[i]) == 1) EXPECT_TRUE(std::find(listed.begin(), listed.end(), j) != listed.end()) << j;
   }
 }
 

@@ -3,8 +3,8 @@
 // In: a cloud C (#P by 3, any order, bit-identical copies allowed). Out: for every row i, the
 // rows of the samples whose bisector with points.row(i) can bound the Voronoi cell Vor_C(p_i),
 // i.e. the vertices joined to p_i by an edge of the 3D Delaunay triangulation of C, in compressed
-// rows (CSR). A superset of the true Voronoi neighbours (bisector facet of positive area) that is
-// exact in general position; see delaunay_neighbors() for degenerate input.
+// rows (CSR). A superset of the true Voronoi neighbours (bisector facet of positive area), up to
+// facets thinner than a 1e-9 relative perturbation of the sites; see delaunay_neighbors().
 #pragma once
 
 #include "vcm/types.h"
@@ -29,29 +29,39 @@ struct DelaunayOptions {
 
 /// Delaunay neighbours of every point, from CGAL's 3D Delaunay triangulation
 /// (CGAL::Delaunay_triangulation_3 over Exact_predicates_inexact_constructions_kernel, built in
-/// parallel under a spatial lock grid when more than one thread runs). Coordinates are used as
-/// given: the predicates are exact, so the triangulation is exact for any translation or scale,
-/// and CGAL's symbolic perturbation makes it unique even for co-spherical input (independent of
-/// insertion order, hence of the thread count).
+/// parallel under a spatial lock grid when more than one thread runs) of the sites, perturbed.
+///
+/// Perturbation: CGAL triangulates each site minus the centre of the bounding box, moved by at
+/// most 1e-9 times its distance to the nearest other site, along a direction hashed from its
+/// coordinates' bits (so it does not depend on the row order). Why: samples of a smooth surface
+/// are nearly degenerate for the 3D predicates (coplanar on a polyhedron's faces, co-spherical on
+/// a sphere); CGAL's floating-point filters then fail and it falls back to exact arithmetic, which
+/// made the triangulation 4× slower (200k icosahedron samples: 4.3 s against 1.1 s) and its parallel
+/// insertion slower than a sequential one. What it costs: every bisector moves by at most 1e-9
+/// (relative to the distance between its two sites, since that is at least either site's nearest
+/// distance), so the lists are those of a cloud within 1e-9 of C: a neighbour can be missing only
+/// if its facet is that thin (or zero), and a listed one that is not a true neighbour only
+/// touches or misses the cell. The cells themselves are clipped from the exact coordinates
+/// (compute_vcm), and the tests hold them to 1e-6 of an independent reference on degenerate clouds
+/// (grids, co-spherical, coplanar, duplicates). The perturbed sites are in general position, so the
+/// triangulation is unique: independent of insertion order, hence of the thread count.
 ///
 /// Duplicates: rows whose three coordinates compare equal (==, so -0.0 equals 0.0) form one site,
 /// represented by its smallest row; only the representative is triangulated. Every copy receives
 /// its own copy of the representative's neighbour list (offsets stay strictly consecutive), and no
 /// list contains i itself or a copy of i. indices always holds representative rows.
 ///
-/// Degenerate input: with all points coplanar the triangulation has dimension 2 and the lists are
-/// the 2D Delaunay neighbours within the plane (the 3D cell is the prism over the 2D cell, so they
-/// are still exact); with all points collinear (dimension 1) each point gets its predecessor and
-/// successor along the line; a single distinct site (dimension 0) gets an empty list. The infinite
-/// vertex never appears. Exact co-circular/co-spherical ties (a planar grid) give extra edges
-/// whose bisector only touches the cell (facet of zero area): a superset of the true Voronoi
-/// neighbours, each of which touches the cell. Nearly co-spherical samples (points on a sphere)
-/// give many edges through the near-common centre, with facets of tiny area (degrees above 100).
+/// Degenerate input: a coplanar or collinear cloud is perturbed into a thin 3D one, so the lists
+/// are a superset of the 2D Delaunay neighbours within the plane (respectively of the predecessor
+/// and successor on the line); the extra ones, joined through flat tetrahedra and the perturbed
+/// convex hull, have bisectors that miss the true prism cell or touch it with zero area. A single
+/// distinct site gets an empty list. The infinite vertex never appears. Exact co-circular ties (a
+/// planar grid) likewise list a subset of the diagonals, whose bisectors only touch the cell.
+/// Nearly co-spherical samples (points on a sphere) give many edges through the near-common
+/// centre, with facets of tiny area (degrees above 100).
 ///
-/// Cost: the triangulation dominates (about 75%); the star walk that reads the lists is memory
-/// bound. Samples of a smooth surface are near-degenerate for the 3D predicates (co-spherical on
-/// a sphere, coplanar on a polyhedron's faces), so CGAL falls back to exact arithmetic more often
-/// than for volume samples. Peak memory: about 0.6-0.75 KB per point (measured at 1M points).
+/// Cost: the triangulation dominates; one nearest-neighbour query per site sizes the perturbation;
+/// the star walk that reads the lists is memory bound. Peak memory: about 0.6-0.75 KB per point (measured at 1M points).
 ///
 /// @param[in] points   #P by 3, one row per point, any order, #P >= 0, all coordinates finite
 /// @param[in] options  thread count
