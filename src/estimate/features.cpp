@@ -2,6 +2,7 @@
 #include "vcm/estimate/features.h"
 
 #include "common/parallel.h"
+#include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 
 #include <Eigen/Eigenvalues>
@@ -130,10 +131,11 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   // B(p, r): the ring nearest to p already shows an open half-plane, and the cost stays flat
   // when B(p, r) holds thousands of points (1M-point clouds with r = 0.1 hold ~3,500).
   const KdTree tree(points);
+  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> neighbors;
     thread_local std::vector<double> angles;
-    const auto i = static_cast<Eigen::Index>(k);
+    const auto i = static_cast<Eigen::Index>(order[k]);
     tree.nearest(points.row(i).transpose(), kBorderNeighbors, neighbors);
     const double squared_radius = convolution_radius * convolution_radius;
     std::erase_if(neighbors, [&](const Neighbor& n) { return n.squared_distance > squared_radius; });
