@@ -231,10 +231,7 @@ int run_estimate_any_dimension(const std::string& input, const std::string& outp
   if (any.dimension != 3 && (settings.raw_vcm || settings.edges_only))
     throw std::invalid_argument("--raw-vcm and --edges-only are available with --dimension 3 only");
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<tbb::global_control> thread_limit;
-  if (settings.threads > 0)
-    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                         static_cast<std::size_t>(settings.threads));
+  const auto thread_limit = limit_threads(settings.threads);
   const PointsNd points = read_points(input, any.dimension);
   std::fprintf(stderr, "[vcm] read %lld points in R^%d from %s\n", static_cast<long long>(points.rows()), any.dimension,
                input.c_str());

@@ -29,13 +29,8 @@ int run_estimate(const EstimateCommand& command) {
   // Fail before the computation, not after it: the output must be .ply/.csv in a writable folder.
   check_cloud_output_path("--output", command.output);
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<tbb::global_control> thread_limit;
-  if (command.settings.threads > 0)
-    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                         static_cast<std::size_t>(command.settings.threads));
-  const PointCloud cloud = read_point_cloud(command.input);
-  std::fprintf(stderr, "[vcm] read %lld points from %s\n", static_cast<long long>(cloud.positions.rows()),
-               command.input.c_str());
+  const auto thread_limit = limit_threads(command.settings.threads);
+  const PointCloud cloud = read_input_cloud(command.input);
   const EstimateOutput estimates = run_estimate_pipeline(command.settings, cloud.positions);
   write_point_cloud(command.output, estimates.columns, estimates.table, {.ascii = command.settings.ascii});
   std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(),

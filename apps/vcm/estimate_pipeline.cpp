@@ -130,6 +130,18 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
   command.add_flag("--ascii", settings.ascii, "Write ASCII PLY instead of binary");
 }
 
+std::unique_ptr<tbb::global_control> limit_threads(int threads) {
+  if (threads <= 0) return nullptr;
+  return std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                               static_cast<std::size_t>(threads));
+}
+
+PointCloud read_input_cloud(const std::string& input) {
+  PointCloud cloud = read_point_cloud(input);
+  std::fprintf(stderr, "[vcm] read %lld points from %s\n", static_cast<long long>(cloud.positions.rows()), input.c_str());
+  return cloud;
+}
+
 EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
   const auto start = std::chrono::steady_clock::now();
   EstimateOutput output;

@@ -12,7 +12,9 @@
 #include "vcm/types.h"
 
 #include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,12 @@ void add_input_output_options(CLI::App& command, std::string& input, std::string
 
 /// Registers every estimate option (all but INPUT and -o) on `command`, writing into `settings`.
 void add_estimate_options(CLI::App& command, EstimateSettings& settings);
+
+/// Caps every TBB parallel stage at `threads` while the returned object lives (0: all cores, null).
+[[nodiscard]] std::unique_ptr<tbb::global_control> limit_threads(int threads);
+
+/// read_point_cloud(input), then "[vcm] read N points from INPUT" on stderr.
+[[nodiscard]] PointCloud read_input_cloud(const std::string& input);
 
 /// What the pipeline computed, ready to be written or extended with more columns.
 struct EstimateOutput {

@@ -68,13 +68,9 @@ int run_segment(const SegmentCommand& command) {
     check_output_folder(command.diagram_plot);
   }
   const auto start = std::chrono::steady_clock::now();
-  std::unique_ptr<tbb::global_control> thread_limit;
-  if (command.settings.threads > 0)
-    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
-                                                         static_cast<std::size_t>(command.settings.threads));
-  const PointCloud cloud = read_point_cloud(command.input);
+  const auto thread_limit = limit_threads(command.settings.threads);
+  const PointCloud cloud = read_input_cloud(command.input);
   const Points& points = cloud.positions;
-  std::fprintf(stderr, "[vcm] read %lld points from %s\n", static_cast<long long>(points.rows()), command.input.c_str());
   EstimateOutput estimates = run_estimate_pipeline(command.settings, points);
 
   // §8: the graph, g = distance to the feature points (edge or corner), ToMATo on g.
