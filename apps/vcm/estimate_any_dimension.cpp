@@ -19,7 +19,6 @@
 #include "vcm/planar/planar_estimate.h"
 #include "vcm/planar/planar_vcm.h"
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>

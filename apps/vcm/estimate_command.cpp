@@ -8,7 +8,6 @@
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
 
-
 #include <chrono>
 #include <cstdio>
 #include <memory>

@@ -11,7 +11,6 @@
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/segment/segment.h"
 
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>

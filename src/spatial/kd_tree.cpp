@@ -8,7 +8,7 @@
 namespace vcm {
 namespace {
 
-// nanoflann's dataset adaptor concept over the row-major Points matrix (no copy).
+// nanoflann's dataset adaptor concept over a row-major Points matrix (no copy of its own).
 struct PointsAdaptor {
   const Points& points;
   [[nodiscard]] std::size_t kdtree_get_point_count() const {
@@ -26,8 +26,6 @@ struct PointsAdaptor {
 using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsAdaptor>,
                                                   PointsAdaptor, 3, std::size_t>;
 
-}  // namespace
-
 // The tree indexes a copy of the points in Morton order (spatial_order.h): a leaf's points are
 // then next to each other in memory, so a query reads a few cache lines instead of one per point
 // (the 64-nearest queries of features() on 200k points ran about 2× faster). Indices are mapped
@@ -37,6 +35,8 @@ Points morton_sorted(const Points& points, const std::vector<std::uint32_t>& ord
   for (std::size_t k = 0; k < order.size(); ++k) sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
   return sorted;
 }
+
+}  // namespace
 
 struct KdTree::Impl {
   explicit Impl(const Points& points)

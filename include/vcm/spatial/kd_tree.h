@@ -1,6 +1,8 @@
 // include/vcm/spatial/kd_tree.h — nearest-neighbour and radius queries on a point cloud.
 //
-// In: #P by 3 points (kept by reference: they must outlive the tree). Out: indices into them.
+// In: #P by 3 points (kept by reference: they must outlive the tree; the tree also holds a copy in
+// Morton order, 28 bytes per point, so that a query's points are close in memory). Out: indices
+// into them.
 // nanoflann is hidden behind a PImpl; radii are true radii (not squared), distances returned are
 // squared and named so. Const queries may run concurrently from any number of threads.
 #pragma once
@@ -20,7 +22,7 @@ struct Neighbor {
 
 class KdTree {
  public:
-  /// Builds the tree over `points` (not copied; they must outlive the tree).
+  /// Builds the tree over `points` (they must outlive the tree: points() returns them).
   explicit KdTree(const Points& points);
   ~KdTree();
   KdTree(KdTree&&) noexcept;
