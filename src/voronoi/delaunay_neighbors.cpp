@@ -350,7 +350,6 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     // (2) Range insertion of (point, row) pairs: CGAL spatially sorts them, then inserts the first
     // ones (until dimension 3) sequentially and the rest in parallel under the lock grid.
     std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input = perturbed_sites(points, sites.representatives);
-    sites.representatives = {};
 #ifdef CGAL_LINKED_WITH_TBB
     const std::unique_ptr<Delaunay::Lock_data_structure> lock_grid = concurrency > 1 ? make_lock_grid(input) : nullptr;
     Delaunay triangulation(Kernel(), lock_grid.get());  // no lock grid: sequential insertion
@@ -358,7 +357,19 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     Delaunay triangulation;
 #endif
     triangulation.insert(input.begin(), input.end());
+    if (triangulation.number_of_vertices() != site_count) {
+      // Centring rounded distinct sites onto one point (sites far closer than the rounding of the
+      // subtraction, e.g. 1e-20 apart near 0 in a box reaching 2e6): triangulate the exact
+      // coordinates instead, sequentially, as before the perturbation (slower, same lists).
+      input.clear();
+      for (const Eigen::Index row : sites.representatives)
+        input.emplace_back(Kernel::Point_3(points(row, 0), points(row, 1), points(row, 2)), row);
+      Delaunay exact;
+      exact.insert(input.begin(), input.end());
+      triangulation.swap(exact);
+    }
     input = {};
+    sites.representatives = {};
     if (triangulation.number_of_vertices() != site_count)
       throw std::logic_error("delaunay_neighbors: CGAL kept " + std::to_string(triangulation.number_of_vertices()) +
                              " of " + std::to_string(site_count) + " distinct sites");

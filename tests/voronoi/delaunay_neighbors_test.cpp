@@ -245,6 +245,17 @@ TEST(DelaunayNeighbors, PlanarGridListsEveryAxisNeighbour) {
   EXPECT_EQ(axis_edges, static_cast<std::size_t>(2 * side * (side - 1)));
 }
 
+// Two sites 1e-20 apart near the origin in a box reaching 2e6: centring the sites for the
+// perturbed triangulation rounds them onto one point, so the exact coordinates are triangulated.
+TEST(DelaunayNeighbors, SitesThatCentringWouldMergeAreKept) {
+  Points points(6, 3);
+  points << 1e-20, 0, 0, 2e-20, 0, 0, 2e6, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 1;
+  const DelaunayNeighbors result = delaunay_neighbors(points);
+  checked_edges(points, result);
+  const std::vector<Eigen::Index> first = neighbors_of(result, 0);
+  EXPECT_TRUE(std::find(first.begin(), first.end(), 1) != first.end()) << "the two close sites are neighbours";
+}
+
 // Exactly collinear points, in shuffled order: predecessor and successor are listed (the
 // perturbed sites are a thin 3D cloud, so other points may be listed as well).
 TEST(DelaunayNeighbors, CollinearPointsListTheirTwoNeighboursOnTheLine) {
