@@ -18,11 +18,13 @@ CovarianceList convolve(const Points& points, const CovarianceList& vcm, double 
     throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " +
                                 std::to_string(points.rows()) + " points");
   detail::validate_points(points, 1);
-  CovarianceList result(vcm.size());
-  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
+  for (std::size_t i = 0; i < vcm.size(); ++i)
+    if (!vcm[i].allFinite()) throw std::invalid_argument("vcm: matrix " + std::to_string(i) + " has a non-finite entry");
   if (options.kernel == Kernel::Knn) {
     if (options.neighbor_count < 1)
       throw std::invalid_argument("neighbor_count (k) must be >= 1, got " + std::to_string(options.neighbor_count));
+    CovarianceList result(vcm.size());
+    const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
     const KdTree tree(points);
     detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
       const std::size_t i = order[k];
@@ -36,14 +38,9 @@ CovarianceList convolve(const Points& points, const CovarianceList& vcm, double 
   }
   detail::validate_positive(convolution_radius, "convolution_radius");
   const detail::MatrixSumTree tree(points, vcm);
-  const bool ball = options.kernel == Kernel::Ball;
-  detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
-    const std::size_t i = order[k];
-    const Eigen::Vector3d x = points.row(static_cast<Eigen::Index>(i)).transpose();
-    // eq. 2.2: V∗χ_r(x) = Σ_{p ∈ C ∩ B(x,r)} V(p); §4.2: the hat weighs each term by 1 − |x−p|/r.
-    result[i] = ball ? tree.ball_sum(x, convolution_radius) : tree.hat_sum(x, convolution_radius);
-  });
-  return result;
+  // eq. 2.2: V∗χ_r(x) = Σ_{p ∈ C ∩ B(x,r)} V(p); §4.2: the hat weighs each term by 1 − |x−p|/r.
+  return options.kernel == Kernel::Ball ? tree.ball_sums(convolution_radius, options.threads, options.progress)
+                                        : tree.hat_sums(convolution_radius, options.threads, options.progress);
 }
 
 }  // namespace vcm

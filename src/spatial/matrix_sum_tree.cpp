@@ -1,6 +1,8 @@
 // src/spatial/matrix_sum_tree.cpp — see matrix_sum_tree.h.
 #include "spatial/matrix_sum_tree.h"
 
+#include "common/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,26 +10,31 @@ namespace vcm::detail {
 namespace {
 
 constexpr std::uint32_t kLeafSize = 8;
+// Query groups: the subtrees of at most this many points whose parent holds more. A fixed rule,
+// so that the order in which each point's sum is accumulated does not depend on the thread count.
+constexpr std::uint32_t kGroupPoints = 256;
 
 void accumulate(PackedSymmetric& into, const PackedSymmetric& value, double weight = 1.0) {
   for (int k = 0; k < 6; ++k) into[k] += weight * value[k];
 }
 
-double squared_distance_to_box(const Eigen::Vector3d& x, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+// The smallest and the largest distance between a point of box a and a point of box b, squared.
+double squared_box_gap(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
+                       const Eigen::Vector3d& b_hi) {
   double total = 0.0;
   for (int k = 0; k < 3; ++k) {
-    const double below = lo[k] - x[k], above = x[k] - hi[k];
-    const double gap = std::max({below, above, 0.0});
+    const double gap = std::max({b_lo[k] - a_hi[k], a_lo[k] - b_hi[k], 0.0});
     total += gap * gap;
   }
   return total;
 }
 
-double squared_farthest_in_box(const Eigen::Vector3d& x, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+double squared_box_span(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
+                        const Eigen::Vector3d& b_hi) {
   double total = 0.0;
   for (int k = 0; k < 3; ++k) {
-    const double reach = std::max(x[k] - lo[k], hi[k] - x[k]);
-    total += reach * reach;
+    const double span = std::max(b_hi[k] - a_lo[k], a_hi[k] - b_lo[k]);
+    total += span * span;
   }
   return total;
 }
@@ -46,8 +53,8 @@ Covariance unpack(const PackedSymmetric& s) {
 
 MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrices) {
   const auto count = static_cast<std::uint32_t>(points.rows());
-  order_.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) order_[i] = i;
+  input_row_.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) input_row_[i] = i;
   positions_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) positions_[i] = points.row(i).transpose();
   nodes_.reserve(2 * (count / kLeafSize + 1));
@@ -56,13 +63,16 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
   std::vector<Eigen::Vector3d> permuted(count);
   matrices_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) {
-    permuted[i] = points.row(order_[i]).transpose();
-    matrices_[i] = pack(matrices[order_[i]]);
+    permuted[i] = points.row(input_row_[i]).transpose();
+    matrices_[i] = pack(matrices[input_row_[i]]);
   }
   positions_ = std::move(permuted);
   // Subtree sums, children before parents (children have larger indices).
   for (auto node = static_cast<std::int64_t>(nodes_.size()) - 1; node >= 0; --node) {
     Node& n = nodes_[node];
+    n.center = 0.5 * (n.box_min + n.box_max);
+    if (n.left < 0)
+      for (std::uint32_t i = n.begin; i < n.end; ++i) n.reach = std::max(n.reach, (positions_[i] - n.center).norm());
     n.sum.fill(0.0);
     if (n.left < 0) {
       for (std::uint32_t i = n.begin; i < n.end; ++i) accumulate(n.sum, matrices_[i]);
@@ -71,76 +81,158 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
       accumulate(n.sum, nodes_[n.right].sum);
     }
   }
-  order_.clear();
-  order_.shrink_to_fit();
 }
 
 std::int32_t MatrixSumTree::build(std::uint32_t begin, std::uint32_t end) {
   const auto index = static_cast<std::int32_t>(nodes_.size());
   nodes_.push_back(Node{});
-  Eigen::Vector3d lo = positions_[order_[begin]], hi = lo;
+  Eigen::Vector3d lo = positions_[input_row_[begin]], hi = lo;
   for (std::uint32_t i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(positions_[order_[i]]);
-    hi = hi.cwiseMax(positions_[order_[i]]);
+    lo = lo.cwiseMin(positions_[input_row_[i]]);
+    hi = hi.cwiseMax(positions_[input_row_[i]]);
   }
   nodes_[index].box_min = lo;
   nodes_[index].box_max = hi;
   nodes_[index].begin = begin;
   nodes_[index].end = end;
-  if (end - begin <= kLeafSize) return index;
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const std::uint32_t middle = begin + (end - begin) / 2;
-  // Ties broken by input row, so the tree depends on the set and order only.
-  std::nth_element(order_.begin() + begin, order_.begin() + middle, order_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) {
-                     const double pa = positions_[a][axis], pb = positions_[b][axis];
-                     return pa < pb || (pa == pb && a < b);
-                   });
-  const std::int32_t left = build(begin, middle);
-  const std::int32_t right = build(middle, end);
-  nodes_[index].left = left;
-  nodes_[index].right = right;
+  if (end - begin > kLeafSize) {
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::uint32_t middle = begin + (end - begin) / 2;
+    // Ties broken by input row, so the tree depends on the set and order only.
+    std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
+                     [&](std::uint32_t a, std::uint32_t b) {
+                       const double pa = positions_[a][axis], pb = positions_[b][axis];
+                       return pa < pb || (pa == pb && a < b);
+                     });
+    const std::int32_t left = build(begin, middle);
+    const std::int32_t right = build(middle, end);
+    nodes_[index].left = left;
+    nodes_[index].right = right;
+  }
+  nodes_[index].subtree_end = static_cast<std::int32_t>(nodes_.size());
   return index;
 }
 
-template <class PointWeight>
-Covariance MatrixSumTree::weighted_sum(const Eigen::Vector3d& center, double radius, bool add_whole_nodes,
-                                       PointWeight&& weight_of) const {
-  PackedSymmetric total{};
-  if (nodes_.empty()) return unpack(total);
-  const double squared_radius = radius * radius;
-  std::array<std::int32_t, 128> stack;
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& node = nodes_[stack[--top]];
-    if (squared_distance_to_box(center, node.box_min, node.box_max) > squared_radius) continue;
-    if (add_whole_nodes && squared_farthest_in_box(center, node.box_min, node.box_max) <= squared_radius) {
-      accumulate(total, node.sum);  // eq. 2.2: the whole subtree lies in B(x, r)
-      continue;
-    }
-    if (node.left < 0) {
-      for (std::uint32_t i = node.begin; i < node.end; ++i) {
-        const double squared = (positions_[i] - center).squaredNorm();
-        if (squared <= squared_radius) accumulate(total, matrices_[i], weight_of(squared));
+// The sums of one query group (the subtree of node `root`): a matrix per node of the subtree,
+// added to all of its points at the end, and a matrix per point.
+struct MatrixSumTree::GroupSums {
+  double radius = 0.0, squared_radius = 0.0;
+  bool ball = true;
+  std::int32_t root = 0;
+  std::uint32_t first_point = 0;
+  std::vector<PackedSymmetric> node_sums, point_sums;
+};
+
+void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& sums) const {
+  // The leaf's bounding sphere decides more queries than its box: a tilted patch of surface
+  // leaves most of its box empty. Unlike the box tests, the sphere's can round the other way
+  // than the points' own, so it decides only with a margin far above the rounding error of
+  // coordinates as large as the centre's; points closer than that to the sphere are tested.
+  const double margin = 1e-13 * (sums.radius + source.center.cwiseAbs().maxCoeff());
+  const double inside = sums.radius - margin - source.reach, outside = sums.radius + margin + source.reach;
+  for (std::uint32_t q = query.begin; q < query.end; ++q) {
+    const Eigen::Vector3d x = positions_[q];
+    const double to_center = (x - source.center).norm();
+    if (to_center > outside) continue;
+    PackedSymmetric total = sums.point_sums[q - sums.first_point];  // a local copy stays in registers
+    if (sums.ball && to_center <= inside) {
+      accumulate(total, source.sum);  // eq. 2.2: the whole leaf lies in B(x, r)
+    } else if (sums.ball) {
+      // Without branches: about half of a straddling leaf's points lie inside, so a test per
+      // point would be mispredicted half of the time. A weight of 0 adds +0 (finite matrices).
+      for (std::uint32_t p = source.begin; p < source.end; ++p) {
+        const double squared = (positions_[p] - x).squaredNorm();
+        accumulate(total, matrices_[p], squared <= sums.squared_radius ? 1.0 : 0.0);
       }
-      continue;
+    } else {
+      for (std::uint32_t p = source.begin; p < source.end; ++p) {
+        // The hat's weight is 0 on the sphere |p − x| = r and beyond.
+        const double squared = (positions_[p] - x).squaredNorm();
+        accumulate(total, matrices_[p], std::max(0.0, 1.0 - std::sqrt(squared) / sums.radius));
+      }
     }
-    stack[top++] = node.left;
-    stack[top++] = node.right;
+    sums.point_sums[q - sums.first_point] = total;
   }
-  return unpack(total);
 }
 
-Covariance MatrixSumTree::ball_sum(const Eigen::Vector3d& center, double radius) const {
-  return weighted_sum(center, radius, true, [](double) { return 1.0; });
+void MatrixSumTree::traverse(std::int32_t query, std::int32_t source, GroupSums& sums) const {
+  const Node& q = nodes_[query];
+  const Node& s = nodes_[source];
+  if (squared_box_gap(q.box_min, q.box_max, s.box_min, s.box_max) > sums.squared_radius) return;
+  if (sums.ball && squared_box_span(q.box_min, q.box_max, s.box_min, s.box_max) <= sums.squared_radius) {
+    accumulate(sums.node_sums[query - sums.root], s.sum);  // the whole source lies in every query ball
+    return;
+  }
+  const bool query_leaf = q.left < 0, source_leaf = s.left < 0;
+  if (query_leaf && source_leaf) return leaf_pair(q, s, sums);
+  // Split the node with more points (the query when equal): both shrink at the same pace.
+  if (source_leaf || (!query_leaf && q.end - q.begin >= s.end - s.begin)) {
+    traverse(q.left, source, sums);
+    traverse(q.right, source, sums);
+  } else {
+    traverse(query, s.left, sums);
+    traverse(query, s.right, sums);
+  }
 }
 
-Covariance MatrixSumTree::hat_sum(const Eigen::Vector3d& center, double radius) const {
-  // The hat's weight is 0 on the sphere |p − x| = r, so including it changes nothing.
-  return weighted_sum(center, radius, false,
-                      [radius](double squared) { return 1.0 - std::sqrt(squared) / radius; });
+CovarianceList MatrixSumTree::sums_at_points(double radius, bool ball, int threads,
+                                             const ProgressCallback& progress) const {
+  CovarianceList result(positions_.size(), Covariance::Zero());
+  if (nodes_.empty()) return result;
+  std::vector<std::int32_t> groups;
+  for (std::int32_t node = 0; node < static_cast<std::int32_t>(nodes_.size());) {
+    const Node& n = nodes_[node];
+    if (n.end - n.begin <= kGroupPoints || n.left < 0) {
+      groups.push_back(node);
+      node = n.subtree_end;  // skip the group's own subtree
+    } else {
+      ++node;
+    }
+  }
+  const std::size_t points_per_progress = std::max<std::size_t>(1, positions_.size() / groups.size());
+  ProgressCallback group_progress = nullptr;
+  if (progress)
+    group_progress = [&](std::size_t done, std::size_t total) {
+      progress(std::min(done * points_per_progress, positions_.size()), total * points_per_progress);
+    };
+  for_each_index(
+      groups.size(), threads, group_progress,
+      [&](std::size_t g) {
+        const Node& root = nodes_[groups[g]];
+        thread_local GroupSums sums;
+        sums.radius = radius;
+        sums.squared_radius = radius * radius;
+        sums.ball = ball;
+        sums.root = groups[g];
+        sums.first_point = root.begin;
+        sums.node_sums.assign(static_cast<std::size_t>(root.subtree_end - groups[g]), PackedSymmetric{});
+        sums.point_sums.assign(root.end - root.begin, PackedSymmetric{});
+        traverse(groups[g], 0, sums);
+        // Push each node's sum down to its points (preorder: parents before children).
+        for (std::int32_t node = groups[g]; node < root.subtree_end; ++node) {
+          const Node& n = nodes_[node];
+          const PackedSymmetric& whole = sums.node_sums[node - groups[g]];
+          if (n.left >= 0) {
+            accumulate(sums.node_sums[n.left - groups[g]], whole);
+            accumulate(sums.node_sums[n.right - groups[g]], whole);
+          } else {
+            for (std::uint32_t i = n.begin; i < n.end; ++i) accumulate(sums.point_sums[i - root.begin], whole);
+          }
+        }
+        for (std::uint32_t i = root.begin; i < root.end; ++i)
+          result[input_row_[i]] = unpack(sums.point_sums[i - root.begin]);
+      },
+      1);
+  return result;
+}
+
+CovarianceList MatrixSumTree::ball_sums(double radius, int threads, const ProgressCallback& progress) const {
+  return sums_at_points(radius, true, threads, progress);
+}
+
+CovarianceList MatrixSumTree::hat_sums(double radius, int threads, const ProgressCallback& progress) const {
+  return sums_at_points(radius, false, threads, progress);
 }
 
 }  // namespace vcm::detail

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 namespace vcm {
@@ -48,6 +49,30 @@ TEST(Convolve, BallAndHatMatchBruteForce) {
   }
 }
 
+// Points exactly at distance r from a query: an integer grid, where every squared distance is
+// exact, so the ball B(x, r) is closed without rounding doubt; shifted to 1e6 as LiDAR is.
+TEST(Convolve, BallIsClosedOnAGridFarFromTheOrigin) {
+  for (const double shift : {0.0, 1e6}) {
+    Points points(12 * 12 * 3, 3);
+    Eigen::Index row = 0;
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j)
+        for (int k = 0; k < 3; ++k) points.row(row++) << shift + i, shift - j, shift + k;
+    const CovarianceList vcm = random_matrices(static_cast<std::size_t>(points.rows()), 12);
+    for (const double r : {1.0, 2.0, 3.0}) {
+      SCOPED_TRACE(::testing::Message() << "shift " << shift << ", r " << r);
+      const CovarianceList convolved = convolve(points, vcm, r);
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        Covariance expected = Covariance::Zero();
+        int inside = 0;
+        for (Eigen::Index j = 0; j < points.rows(); ++j)
+          if ((points.row(j) - points.row(i)).squaredNorm() <= r * r) expected += vcm[j], ++inside;
+        ASSERT_LE((convolved[i] - expected).norm(), 1e-12 * expected.norm()) << i << " (" << inside << " inside)";
+      }
+    }
+  }
+}
+
 TEST(Convolve, KnnSumsTheKNearest) {
   const Points points = testing::cube_volume_points(500, 1.0, 5);
   const CovarianceList vcm = random_matrices(500, 6);
@@ -83,6 +108,9 @@ TEST(Convolve, RejectsBadParameters) {
   EXPECT_THROW((void)convolve(points, vcm, -2.0), std::invalid_argument);
   EXPECT_THROW((void)convolve(points, random_matrices(9, 1), 1.0), std::invalid_argument);
   EXPECT_THROW((void)convolve(points, vcm, 1.0, {.kernel = Kernel::Knn, .neighbor_count = 0}), std::invalid_argument);
+  CovarianceList with_nan = vcm;
+  with_nan[3](1, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)convolve(points, with_nan, 1.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -24,14 +24,16 @@ struct ConvolveOptions {
 
 /// Convolved VCM at every input point (eq. 2.2 and §4.2): entry i is Σ_p χ(p − points.row(i)) V(p).
 /// The ball kernel is answered as a range sum by a kd-tree whose nodes hold their subtree's
-/// matrix sum, so its cost follows the ball's boundary, not the number of points inside.
+/// matrix sum, so its cost follows the ball's boundary, not the number of points inside; the
+/// queries walk the tree in groups of nearby points (a dual-tree traversal), which share the walk.
 ///
 /// @param[in] points              #P by 3, the same points that `vcm` belongs to
 /// @param[in] vcm                 #P matrices, entry i for points.row(i) (from compute_vcm)
 /// @param[in] convolution_radius  r > 0 (ignored by Kernel::Knn)
 /// @param[in] options             kernel, k, threads, progress
 /// @return #P symmetric matrices, entry i is the convolved VCM at points.row(i)
-/// @throws std::invalid_argument naming the parameter if sizes differ, r <= 0 or k < 1
+/// @throws std::invalid_argument naming the parameter if sizes differ, a matrix is not finite,
+///         r <= 0 or k < 1
 [[nodiscard]] CovarianceList convolve(const Points& points, const CovarianceList& vcm,
                                       double convolution_radius,
                                       const ConvolveOptions& options = {});
