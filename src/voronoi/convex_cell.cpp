@@ -23,6 +23,15 @@ void append_unless_duplicate(std::vector<Eigen::Vector3d>& points, const Eigen::
   points.push_back(point);
 }
 
+// A strictly increasing function of atan2(y, x) on (−π, π], in [−2, 2], without trigonometry:
+// sorting by it orders directions exactly as atan2 does.
+double pseudo_angle(double y, double x) {
+  const double sum = std::abs(x) + std::abs(y);
+  if (sum == 0.0) return 0.0;
+  const double turn = 1.0 - x / sum;  // 0 at angle 0, 1 at ±π/2, 2 at ±π
+  return y < 0.0 ? -turn : turn;
+}
+
 // Orders the cut points counter-clockwise about `normal` (they are in convex position).
 void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -34,7 +43,7 @@ void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::V
   by_angle.clear();
   for (const Eigen::Vector3d& point : points) {
     const Eigen::Vector3d offset = point - centroid;
-    by_angle.emplace_back(std::atan2(offset.dot(axis_v), offset.dot(axis_u)), point);
+    by_angle.emplace_back(pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), point);
   }
   std::sort(by_angle.begin(), by_angle.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -107,15 +116,17 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
     if (coincident) return false;
   }
 
+  // Each vertex's signed distance, once: face f's start at distance_begin_[f].
+  distances_.clear();
+  distance_begin_.clear();
   bool any_outside = false;
   for (const CellFace& face : faces_) {
+    distance_begin_.push_back(distances_.size());
     for (const Eigen::Vector3d& vertex : face.polygon) {
-      if (signed_distance(vertex) > tolerance) {
-        any_outside = true;
-        break;
-      }
+      const double distance = signed_distance(vertex);
+      any_outside = any_outside || distance > tolerance;
+      distances_.push_back(distance);
     }
-    if (any_outside) break;
   }
   if (!any_outside) return false;
 
@@ -123,13 +134,24 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
   std::size_t kept = 0;
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     std::vector<Eigen::Vector3d>& polygon = faces_[f].polygon;
-    clipped_.clear();
+    const double* distance = distances_.data() + distance_begin_[f];
     const std::size_t count = polygon.size();
+    // Faces the plane leaves alone — every vertex inside, none within the tolerance of the plane
+    // — are kept as they are (clipping them would copy the same polygon).
+    bool untouched = true;
+    for (std::size_t i = 0; i < count && untouched; ++i) untouched = distance[i] < -tolerance;
+    if (untouched) {
+      if (kept != f) std::swap(faces_[kept], faces_[f]);
+      ++kept;
+      continue;
+    }
+    clipped_.clear();
     for (std::size_t i = 0; i < count; ++i) {
+      const std::size_t next = i + 1 == count ? 0 : i + 1;
       const Eigen::Vector3d& a = polygon[i];
-      const Eigen::Vector3d& b = polygon[(i + 1) % count];
-      const double da = signed_distance(a);
-      const double db = signed_distance(b);
+      const Eigen::Vector3d& b = polygon[next];
+      const double da = distance[i];
+      const double db = distance[next];
       const bool a_inside = da <= tolerance;
       const bool b_inside = db <= tolerance;
       if (a_inside) {

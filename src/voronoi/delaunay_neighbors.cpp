@@ -190,34 +190,25 @@ std::unique_ptr<Delaunay::Lock_data_structure> make_lock_grid(const std::vector<
 }
 #endif
 
-// Per-thread scratch of the star walk: the vertices met around the current site in discovery
-// order, each with a cell that contains the edge (site, vertex), and an open-addressing index over
-// their addresses. Slots are invalidated by bumping a stamp, so clear() costs nothing.
-class StarScratch {
+// A set of addresses, open addressing, cleared in O(1) by bumping a stamp (per-thread scratch of
+// the star walk, which fills and empties it once per vertex).
+class AddressSet {
  public:
-  struct Entry {
-    VertexHandle vertex;
-    CellHandle cell;
-  };
-
   void clear() {
-    found_.clear();
+    size_ = 0;
     if (++stamp_ == 0) {  // wrapped around: forget every slot for real
       std::fill(slots_.begin(), slots_.end(), Slot{});
       stamp_ = 1;
     }
   }
 
-  // True if vertex was new (and is now recorded with cell).
-  bool insert(VertexHandle vertex, CellHandle cell) {
-    if (2 * (found_.size() + 1) > slots_.size()) grow();
-    if (!place(&*vertex)) return false;
-    found_.push_back({vertex, cell});
+  // True if key was not there yet (and is now).
+  bool insert(const void* key) {
+    if (2 * (size_ + 1) > slots_.size()) grow();
+    if (!place(key)) return false;
+    ++size_;
     return true;
   }
-
-  std::size_t size() const { return found_.size(); }
-  Entry operator[](std::size_t k) const { return found_[k]; }
 
  private:
   struct Slot {
@@ -225,7 +216,6 @@ class StarScratch {
     std::uint32_t stamp = 0;
   };
 
-  // True if key was not there yet (and is now).
   bool place(const void* key) {
     const std::size_t mask = slots_.size() - 1;
     // Fibonacci hashing: the top bits of the product mix every bit of the address.
@@ -241,54 +231,55 @@ class StarScratch {
   }
 
   void grow() {
+    std::vector<const void*> keys;
+    for (const Slot& slot : slots_)
+      if (slot.stamp == stamp_) keys.push_back(slot.key);
     slots_.assign(2 * slots_.size(), Slot{});
     --shift_;
     stamp_ = 1;
-    for (const Entry& entry : found_) place(&*entry.vertex);
+    for (const void* key : keys) place(key);
   }
 
   std::vector<Slot> slots_ = std::vector<Slot>(128);
   int shift_ = 64 - 7;  // 2^7 = 128 slots
-  std::vector<Entry> found_;
+  std::size_t size_ = 0;
   std::uint32_t stamp_ = 1;
 };
 
-// Step 3, dimension 3: the neighbours of v are the vertices of its link (a triangulated sphere
-// through the infinite vertex when v is on the hull). Breadth-first over the link: for each
-// neighbour w found, turn around the edge (v, w) and collect the other vertices of those cells.
-// Only neighbor()/vertex() reads, so many threads may walk at once (CGAL's adjacent_vertices marks
-// cells and vertices and is not thread safe). The link minus the infinite vertex stays connected,
-// so edges to the infinite vertex need not be turned around.
+// Per-thread scratch of the star walk.
+struct StarScratch {
+  AddressSet cells_seen, vertices_seen;
+  std::vector<CellHandle> pending;
+};
+
+// Step 3, dimension 3: the neighbours of v are the other vertices of its incident cells (infinite
+// cells included when v is on the hull). A depth-first walk over those cells, from cell to cell
+// across the three faces that contain v, visits each once. Only neighbor()/vertex() reads, so
+// many threads may walk at once (CGAL's incident_cells marks cells and is not thread safe).
 void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& scratch,
                    std::vector<Eigen::Index>& neighbors) {
-  scratch.clear();
-  const CellHandle first = v->cell();
-  const int v_in_first = first->index(v);
-  for (int j = 0; j < 4; ++j)
-    if (j != v_in_first) scratch.insert(first->vertex(j), first);
-  for (std::size_t head = 0; head < scratch.size(); ++head) {
-    const auto [w, start] = scratch[head];
-    if (triangulation.is_infinite(w)) continue;
-    Delaunay::Cell_circulator around = triangulation.incident_cells(start, start->index(v), start->index(w));
-    const Delaunay::Cell_circulator done = around;
-    do {
-      const CellHandle cell = around;
-      for (int j = 0; j < 4; ++j) {
-        const VertexHandle x = cell->vertex(j);
-        if (x == v || x == w || !scratch.insert(x, cell)) continue;
-        // The walk is bound by memory latency (cells are scattered in memory): start loading the
-        // two cells that the turn around (v, x) will visit next from here, and x itself.
-        // Measured: about 15% off the walk on 200k points.
-        const int v_in_cell = cell->index(v);
-        for (int k = 0; k < 4; ++k)
-          if (k != v_in_cell && k != j) __builtin_prefetch(&*cell->neighbor(k));
-        __builtin_prefetch(&*x);
+  scratch.cells_seen.clear();
+  scratch.vertices_seen.clear();
+  scratch.pending.clear();
+  scratch.pending.push_back(v->cell());
+  scratch.cells_seen.insert(&*v->cell());
+  while (!scratch.pending.empty()) {
+    const CellHandle cell = scratch.pending.back();
+    scratch.pending.pop_back();
+    const int v_in_cell = cell->index(v);
+    for (int j = 0; j < 4; ++j) {
+      if (j == v_in_cell) continue;
+      const VertexHandle x = cell->vertex(j);
+      if (scratch.vertices_seen.insert(&*x) && !triangulation.is_infinite(x)) neighbors.push_back(x->info());
+      // The face opposite x contains v: its other cell is incident to v too.
+      const CellHandle next = cell->neighbor(j);
+      if (scratch.cells_seen.insert(&*next)) {
+        // The walk is bound by memory latency (cells are scattered in memory): start loading
+        // the cell now, it is read a few steps later.
+        __builtin_prefetch(&*next);
+        scratch.pending.push_back(next);
       }
-    } while (++around != done);
-  }
-  for (std::size_t k = 0; k < scratch.size(); ++k) {
-    const VertexHandle w = scratch[k].vertex;
-    if (!triangulation.is_infinite(w)) neighbors.push_back(w->info());
+    }
   }
 }
 

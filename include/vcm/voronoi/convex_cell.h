@@ -50,6 +50,8 @@ class ConvexCell {
   std::vector<std::vector<Eigen::Vector3d>> spare_polygons_;  // storage reused by later faces
   std::vector<Eigen::Vector3d> cut_points_;   // scratch: points on the clipping plane
   std::vector<Eigen::Vector3d> clipped_;      // scratch: one clipped polygon
+  std::vector<double> distances_;             // scratch: signed distance of every polygon vertex
+  std::vector<std::size_t> distance_begin_;   // scratch: face f's first entry in distances_
 };
 
 }  // namespace vcm
