@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -46,24 +47,71 @@ Eigen::Vector3d fitted_normal(const Points& points, const std::vector<Neighbor>&
 // Nearest samples (within r) that decide whether p is on an open border.
 constexpr int kBorderNeighbors = 64;
 
-// The largest empty angle around p among the directions to its neighbours, projected on the
-// plane orthogonal to `normal`; 2π when fewer than 3 directions are left.
-double largest_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d& normal,
-                           const std::vector<Neighbor>& neighbors, std::vector<double>& angles) {
+// Directions in the tangent plane are binned by the pseudo-angle of (a, b): the "diamond angle"
+// t ∈ [0, 4), increasing with the angle, 1 per quadrant, without trigonometry. kAngleBins equal
+// bins of t; bin k spans the angles [bin_start(k), bin_start(k + 1)).
+constexpr int kAngleBins = 16;
+
+double diamond_angle(double a, double b) {
+  const double sum = std::abs(a) + std::abs(b);  // > 0: near-zero directions are dropped first
+  if (b >= 0.0) return a >= 0.0 ? b / sum : 1.0 - a / sum;
+  return a < 0.0 ? 2.0 - b / sum : 3.0 + a / sum;
+}
+
+// The angle (radians) where bin k starts: within a quadrant t = tan φ / (1 + tan φ).
+double bin_start(int k) {
+  const int quadrant = k / (kAngleBins / 4);
+  const double t = static_cast<double>(k % (kAngleBins / 4)) / (kAngleBins / 4);
+  return quadrant * 0.5 * kPi + std::atan2(t, 1.0 - t);
+}
+
+// An upper bound on the largest empty angle, from which bins hold a direction: the gap between
+// two directions in consecutive occupied bins i, j cannot exceed the angle from the start of bin i
+// to the end of bin j. 2π when fewer than two bins are occupied.
+double empty_angle_bound(const std::array<bool, kAngleBins>& occupied) {
+  static const std::array<double, kAngleBins + 1> starts = [] {
+    std::array<double, kAngleBins + 1> all{};
+    for (int k = 0; k <= kAngleBins; ++k) all[k] = bin_start(k);
+    return all;
+  }();
+  int first = -1, previous = -1;
+  double bound = 0.0;
+  for (int k = 0; k < kAngleBins; ++k) {
+    if (!occupied[k]) continue;
+    if (previous >= 0) bound = std::max(bound, starts[k + 1] - starts[previous]);
+    if (first < 0) first = k;
+    previous = k;
+  }
+  if (first < 0 || first == previous) return 2.0 * kPi;
+  return std::max(bound, starts[first + 1] + 2.0 * kPi - starts[previous]);  // around through 2π
+}
+
+// Whether the directions to p's neighbours, projected on the plane orthogonal to `normal`, leave
+// an empty angle of at least `gap` around p (always when fewer than 3 directions are left).
+bool has_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d& normal,
+                     const std::vector<Neighbor>& neighbors, double gap, std::vector<Eigen::Vector2d>& directions) {
   const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
-  angles.clear();
+  directions.clear();
+  std::array<bool, kAngleBins> occupied{};
   for (const Neighbor& neighbor : neighbors) {
     if (neighbor.index == p) continue;
     const Eigen::Vector3d offset = (points.row(neighbor.index) - points.row(p)).transpose();
     const double a = offset.dot(u), b = offset.dot(v);
     if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;  // duplicate or on the normal
-    angles.push_back(std::atan2(b, a));
+    directions.emplace_back(a, b);
+    occupied[std::min(kAngleBins - 1, static_cast<int>(diamond_angle(a, b) * (kAngleBins / 4)))] = true;
   }
-  if (angles.size() < 3) return 2.0 * kPi;
+  if (directions.size() < 3) return true;
+  // Most samples are surrounded: the bound settles them without sorting. The margin covers the
+  // rounding of the bins' edges, so the bound decides only where the exact angles would agree.
+  if (empty_angle_bound(occupied) < gap - 1e-9) return false;
+  thread_local std::vector<double> angles;
+  angles.clear();
+  for (const Eigen::Vector2d& direction : directions) angles.push_back(std::atan2(direction[1], direction[0]));
   std::sort(angles.begin(), angles.end());
-  double gap = angles.front() + 2.0 * kPi - angles.back();
-  for (std::size_t k = 1; k < angles.size(); ++k) gap = std::max(gap, angles[k] - angles[k - 1]);
-  return gap;
+  double largest = angles.front() + 2.0 * kPi - angles.back();
+  for (std::size_t k = 1; k < angles.size(); ++k) largest = std::max(largest, angles[k] - angles[k - 1]);
+  return largest >= gap;
 }
 
 }  // namespace
@@ -134,14 +182,13 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> neighbors;
-    thread_local std::vector<double> angles;
+    thread_local std::vector<Eigen::Vector2d> directions;
     const auto i = static_cast<Eigen::Index>(order[k]);
     tree.nearest(points.row(i).transpose(), kBorderNeighbors, neighbors);
     const double squared_radius = convolution_radius * convolution_radius;
     std::erase_if(neighbors, [&](const Neighbor& n) { return n.squared_distance > squared_radius; });
     const Eigen::Vector3d normal = fitted_normal(points, neighbors, analysis.normals.row(i).transpose());
-    const double gap = largest_empty_angle(points, i, normal, neighbors, angles);
-    result.border_samples[i] = gap >= options.border_gap ? 1 : 0;
+    result.border_samples[i] = has_empty_angle(points, i, normal, neighbors, options.border_gap, directions) ? 1 : 0;
   });
   bool any_border = false;
   {
