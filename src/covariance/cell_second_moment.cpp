@@ -72,7 +72,7 @@ FaceConstants face_constants(double h, double radius) {
   FaceConstants k{};
   k.h = h;
   k.radius = radius;
-  k.sphere_scale = std::pow(radius, 5) / 15.0;
+  k.sphere_scale = radius * radius * radius * radius * radius / 15.0;
   if (h < radius) {
     const double a = std::sqrt((radius - h) * (radius + h));
     k.disc_radius = a;
@@ -102,11 +102,15 @@ void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const E
 }
 
 // Edge piece outside the ball (s ≥ a): W(s) − W(a) scaled by R⁵/5, plus W_in(a), times κ/s².
+// e eᵀ = y yᵀ/s² and e = y/s, so the node loop needs no unit vector; the 6 distinct entries of
+// the symmetric part are summed and expanded once per panel.
 void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
                        double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
   const double length = t1 - t0;
   const double ca = k.cos_at_disc, sa = k.sin_at_disc;
+  const double ca3 = ca * ca * ca, sa3 = sa * sa * sa;
   const double h2 = k.h * k.h;
+  double nn = 0.0, ne[3] = {0.0, 0.0, 0.0}, ee[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
     const Eigen::Vector3d y = y0 + (t0 + rule.nodes[i] * length) * d;
     const double s2 = y.squaredNorm();
@@ -114,24 +118,37 @@ void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const 
     const double inv_root_u = 1.0 / std::sqrt(h2 + s2);
     const double c = k.h * inv_root_u;
     const double sigma = s * inv_root_u;
-    const double c3 = c * c * c, ca3 = ca * ca * ca;
+    const double c3 = c * c * c;
     const double alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
-    const double alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa * sa * sa) + k.inside_ne;
+    const double alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa3) + k.inside_ne;
     const double alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
-    const double w = rule.weights[i] * length * kappa / s2;
-    const Eigen::Vector3d e = y / s;
-    sums.nn += w * alpha_nn;
-    sums.ne += (w * alpha_ne) * e;
-    sums.ee += (w * alpha_ee) * (e * e.transpose());
+    const double w = rule.weights[i] / s2;  // × length κ, once per panel
+    nn += w * alpha_nn;
+    const double w_ne = w * alpha_ne / s, w_ee = w * alpha_ee / s2;
+    for (int j = 0; j < 3; ++j) ne[j] += w_ne * y[j];
+    ee[0] += w_ee * y[0] * y[0];
+    ee[1] += w_ee * y[0] * y[1];
+    ee[2] += w_ee * y[0] * y[2];
+    ee[3] += w_ee * y[1] * y[1];
+    ee[4] += w_ee * y[1] * y[2];
+    ee[5] += w_ee * y[2] * y[2];
   }
+  const double scale = length * kappa;
+  sums.nn += scale * nn;
+  sums.ne += scale * Eigen::Vector3d(ne[0], ne[1], ne[2]);
+  Eigen::Matrix3d ee_full;
+  ee_full << ee[0], ee[1], ee[2], ee[1], ee[3], ee[4], ee[2], ee[4], ee[5];
+  sums.ee += scale * ee_full;
 }
 
 // Gauss–Legendre nodes for a panel of length `length` whose nearest complex singularity is at
 // least `distance` away: the error decays like ρ^(−2n) with ρ the Bernstein ellipse parameter of
-// x0 = 1 + 2·distance/length; these choices keep it below ~1e-12 of the panel's value.
+// x0 = 1 + 2·distance/length; these choices keep it below ~1e-12 of the panel's value (ratio
+// 0.003: ρ ≈ 1333, ρ^−4 ≈ 3e-13; 0.02: ρ ≈ 200, ρ^−6 ≈ 2e-14; 0.1: ρ ≈ 42, ρ^−8 ≈ 1e-13). Short
+// panels far from the foot — the ends of the long cells of surface samples — are the most common.
 int nodes_for(double length, double distance) {
   const double ratio = length / distance;
-  return ratio <= 0.1 ? 4 : ratio <= 0.35 ? 6 : 8;
+  return ratio <= 0.003 ? 2 : ratio <= 0.02 ? 3 : ratio <= 0.1 ? 4 : ratio <= 0.35 ? 6 : 8;
 }
 
 // Splits an outside piece into panels graded away from t_near, the point of the piece closest to

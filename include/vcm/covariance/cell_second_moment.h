@@ -20,7 +20,7 @@ namespace vcm {
 /// theorem in polar coordinates the face integral is ∮ W dθ along its edges, dθ = n·(A×B)/s² dt.
 /// Edge pieces inside the ball are polynomial in t and integrated exactly; pieces outside are
 /// smooth (s ≥ a) and integrated by Gauss–Legendre on panels graded from the point closest to
-/// the face's foot point, so near-degenerate fans stay accurate (4–8 nodes per panel by its length/distance ratio; ≈1e-11 relative).
+/// the face's foot point, so near-degenerate fans stay accurate (2–8 nodes per panel by its length/distance ratio; ≈1e-11 relative).
 ///
 /// @param[in] cell     convex cell containing the origin, every face offset h > 0
 /// @param[in] radius   R > 0
