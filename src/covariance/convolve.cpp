@@ -7,6 +7,9 @@
 #include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 
+#include <tbb/task_arena.h>
+
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -37,10 +40,12 @@ CovarianceList convolve(const Points& points, const CovarianceList& vcm, double 
     return result;
   }
   detail::validate_positive(convolution_radius, "convolution_radius");
-  const detail::MatrixSumTree tree(points, vcm);
+  // The tree's build runs its halves in parallel: within `threads` workers.
+  std::optional<detail::MatrixSumTree> tree;
+  tbb::task_arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic).execute([&] { tree.emplace(points, vcm); });
   // eq. 2.2: V∗χ_r(x) = Σ_{p ∈ C ∩ B(x,r)} V(p); §4.2: the hat weighs each term by 1 − |x−p|/r.
-  return options.kernel == Kernel::Ball ? tree.ball_sums(convolution_radius, options.threads, options.progress)
-                                        : tree.hat_sums(convolution_radius, options.threads, options.progress);
+  return options.kernel == Kernel::Ball ? tree->ball_sums(convolution_radius, options.threads, options.progress)
+                                        : tree->hat_sums(convolution_radius, options.threads, options.progress);
 }
 
 }  // namespace vcm

@@ -3,8 +3,11 @@
 
 #include "common/parallel.h"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace vcm::detail {
 namespace {
@@ -51,67 +54,92 @@ Covariance unpack(const PackedSymmetric& s) {
   return m;
 }
 
+namespace {
+
+// Nodes of the subtree over `count` points: a leaf, or a node and the subtrees of ⌊count/2⌋ and
+// ⌈count/2⌉ points. Each level has at most two distinct sizes, so the memo stays tiny.
+std::uint32_t subtree_nodes(std::uint32_t count, std::unordered_map<std::uint32_t, std::uint32_t>& memo) {
+  if (count <= kLeafSize) return 1;
+  if (const auto found = memo.find(count); found != memo.end()) return found->second;
+  const std::uint32_t nodes = 1 + subtree_nodes(count / 2, memo) + subtree_nodes(count - count / 2, memo);
+  memo.emplace(count, nodes);
+  return nodes;
+}
+
+// Subtrees with more points than this are built in parallel with their sibling.
+constexpr std::uint32_t kParallelBuildPoints = 32768;
+
+}  // namespace
+
 MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrices) {
   const auto count = static_cast<std::uint32_t>(points.rows());
   input_row_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) input_row_[i] = i;
   positions_.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) positions_[i] = points.row(i).transpose();
-  nodes_.reserve(2 * (count / kLeafSize + 1));
-  if (count > 0) build(0, count);
-  // Permute into tree order so leaves read contiguous memory.
-  std::vector<Eigen::Vector3d> permuted(count);
   matrices_.resize(count);
-  for (std::uint32_t i = 0; i < count; ++i) {
-    permuted[i] = points.row(input_row_[i]).transpose();
-    matrices_[i] = pack(matrices[input_row_[i]]);
-  }
-  positions_ = std::move(permuted);
-  // Subtree sums, children before parents (children have larger indices).
-  for (auto node = static_cast<std::int64_t>(nodes_.size()) - 1; node >= 0; --node) {
-    Node& n = nodes_[node];
-    n.center = 0.5 * (n.box_min + n.box_max);
-    if (n.left < 0)
-      for (std::uint32_t i = n.begin; i < n.end; ++i) n.reach = std::max(n.reach, (positions_[i] - n.center).norm());
-    n.sum.fill(0.0);
-    if (n.left < 0) {
-      for (std::uint32_t i = n.begin; i < n.end; ++i) accumulate(n.sum, matrices_[i]);
-    } else {
-      accumulate(n.sum, nodes_[n.left].sum);
-      accumulate(n.sum, nodes_[n.right].sum);
-    }
-  }
+  if (count == 0) return;
+  std::unordered_map<std::uint32_t, std::uint32_t> memo;
+  nodes_.resize(subtree_nodes(count, memo));
+  // Each node's index follows from the sizes alone (preorder: left child next, then the right
+  // subtree), so the two halves can be built at once and the tree is the same for any threads.
+  build(points, matrices, memo, 0, 0, count);
 }
 
-std::int32_t MatrixSumTree::build(std::uint32_t begin, std::uint32_t end) {
-  const auto index = static_cast<std::int32_t>(nodes_.size());
-  nodes_.push_back(Node{});
-  Eigen::Vector3d lo = positions_[input_row_[begin]], hi = lo;
+void MatrixSumTree::build(const Points& points, const CovarianceList& matrices,
+                          const std::unordered_map<std::uint32_t, std::uint32_t>& memo, std::int32_t index,
+                          std::uint32_t begin, std::uint32_t end) {
+  Node& node = nodes_[index];
+  node.begin = begin;
+  node.end = end;
+  const auto size = end - begin;
+  const auto node_count = [&](std::uint32_t n) { return n <= kLeafSize ? 1u : memo.at(n); };
+  node.subtree_end = index + static_cast<std::int32_t>(node_count(size));
+  if (size <= kLeafSize) {
+    // A leaf: its points and matrices, permuted into tree order so leaves read contiguous memory.
+    for (std::uint32_t i = begin; i < end; ++i) {
+      positions_[i] = points.row(input_row_[i]).transpose();
+      matrices_[i] = pack(matrices[input_row_[i]]);
+    }
+    node.box_min = node.box_max = positions_[begin];
+    for (std::uint32_t i = begin; i < end; ++i) {
+      node.box_min = node.box_min.cwiseMin(positions_[i]);
+      node.box_max = node.box_max.cwiseMax(positions_[i]);
+      accumulate(node.sum, matrices_[i]);
+    }
+    node.center = 0.5 * (node.box_min + node.box_max);
+    for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (positions_[i] - node.center).norm());
+    return;
+  }
+  Eigen::Vector3d lo = points.row(input_row_[begin]).transpose(), hi = lo;
   for (std::uint32_t i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(positions_[input_row_[i]]);
-    hi = hi.cwiseMax(positions_[input_row_[i]]);
+    lo = lo.cwiseMin(points.row(input_row_[i]).transpose());
+    hi = hi.cwiseMax(points.row(input_row_[i]).transpose());
   }
-  nodes_[index].box_min = lo;
-  nodes_[index].box_max = hi;
-  nodes_[index].begin = begin;
-  nodes_[index].end = end;
-  if (end - begin > kLeafSize) {
-    int axis = 0;
-    (hi - lo).maxCoeff(&axis);
-    const std::uint32_t middle = begin + (end - begin) / 2;
-    // Ties broken by input row, so the tree depends on the set and order only.
-    std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
-                     [&](std::uint32_t a, std::uint32_t b) {
-                       const double pa = positions_[a][axis], pb = positions_[b][axis];
-                       return pa < pb || (pa == pb && a < b);
-                     });
-    const std::int32_t left = build(begin, middle);
-    const std::int32_t right = build(middle, end);
-    nodes_[index].left = left;
-    nodes_[index].right = right;
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const std::uint32_t middle = begin + size / 2;
+  // Ties broken by input row, so the tree depends on the set and order only.
+  std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
+                   [&](std::uint32_t a, std::uint32_t b) {
+                     const double pa = points(a, axis), pb = points(b, axis);
+                     return pa < pb || (pa == pb && a < b);
+                   });
+  node.left = index + 1;
+  node.right = node.left + static_cast<std::int32_t>(node_count(size / 2));
+  if (size > kParallelBuildPoints) {
+    tbb::parallel_invoke([&] { build(points, matrices, memo, node.left, begin, middle); },
+                         [&] { build(points, matrices, memo, node.right, middle, end); });
+  } else {
+    build(points, matrices, memo, node.left, begin, middle);
+    build(points, matrices, memo, node.right, middle, end);
   }
-  nodes_[index].subtree_end = static_cast<std::int32_t>(nodes_.size());
-  return index;
+  const Node& left = nodes_[node.left];
+  const Node& right = nodes_[node.right];
+  node.box_min = left.box_min.cwiseMin(right.box_min);
+  node.box_max = left.box_max.cwiseMax(right.box_max);
+  node.center = 0.5 * (node.box_min + node.box_max);
+  node.sum = left.sum;
+  accumulate(node.sum, right.sum);
 }
 
 // The sums of one query group (the subtree of node `root`): a matrix per node of the subtree,

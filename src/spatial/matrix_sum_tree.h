@@ -14,6 +14,7 @@
 #include "vcm/types.h"
 
 #include <array>
+#include <unordered_map>
 #include <vector>
 
 namespace vcm::detail {
@@ -46,7 +47,9 @@ class MatrixSumTree {
     double reach = 0.0;                                // `reach` of it
   };
   struct GroupSums;  // the running sums of one group of query points
-  std::int32_t build(std::uint32_t begin, std::uint32_t end);
+  void build(const Points& points, const CovarianceList& matrices,
+             const std::unordered_map<std::uint32_t, std::uint32_t>& subtree_nodes, std::int32_t index,
+             std::uint32_t begin, std::uint32_t end);
   CovarianceList sums_at_points(double radius, bool ball, int threads, const ProgressCallback& progress) const;
   void traverse(std::int32_t query, std::int32_t source, GroupSums& sums) const;
   void leaf_pair(const Node& query, const Node& source, GroupSums& sums) const;
