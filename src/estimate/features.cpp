@@ -47,6 +47,35 @@ Eigen::Vector3d fitted_normal(const Points& points, const std::vector<Neighbor>&
 // Nearest samples (within r) that decide whether p is on an open border.
 constexpr int kBorderNeighbors = 64;
 
+// The `count` samples nearest to x within `radius` (ties by row), in the tree's visiting order.
+// A k-nearest search keeps its candidates sorted, which costs O(k) per candidate at k = 64;
+// instead the points within a guessed radius are collected and the nearest kept, the guess
+// growing until it holds `count` samples or reaches `radius`. `guess` carries the last search's
+// reach from one query to the next (neighbouring queries have similar densities); it changes the
+// work, not the result: the kept samples, and their order, do not depend on it.
+void nearest_within(const KdTree& tree, const Eigen::Vector3d& x, int count, double radius, double& guess,
+                    std::vector<Neighbor>& found) {
+  double reach = std::min(radius, guess > 0.0 ? guess : radius);
+  for (;;) {
+    tree.within_radius(x, reach, found);
+    if (static_cast<int>(found.size()) >= count || reach >= radius) break;
+    reach = std::min(radius, 1.6 * reach);
+  }
+  if (static_cast<int>(found.size()) > count) {
+    // The count-th smallest (distance, row), then a pass that keeps what does not exceed it.
+    thread_local std::vector<std::pair<double, Eigen::Index>> keys;
+    keys.clear();
+    for (const Neighbor& neighbor : found) keys.emplace_back(neighbor.squared_distance, neighbor.index);
+    std::nth_element(keys.begin(), keys.begin() + (count - 1), keys.end());
+    const std::pair<double, Eigen::Index> last = keys[static_cast<std::size_t>(count - 1)];
+    std::erase_if(found, [&](const Neighbor& n) { return std::make_pair(n.squared_distance, n.index) > last; });
+  }
+  // Next time aim a little beyond the count-th sample, so one search usually suffices.
+  double farthest = 0.0;
+  for (const Neighbor& neighbor : found) farthest = std::max(farthest, neighbor.squared_distance);
+  if (!found.empty()) guess = 1.25 * std::sqrt(farthest);
+}
+
 // Directions in the tangent plane are binned by the pseudo-angle of (a, b): the "diamond angle"
 // t ∈ [0, 4), increasing with the angle, 1 per quadrant, without trigonometry. kAngleBins equal
 // bins of t; bin k spans the angles [bin_start(k), bin_start(k + 1)).
@@ -183,10 +212,9 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> neighbors;
     thread_local std::vector<Eigen::Vector2d> directions;
+    thread_local double reach_guess = 0.0;
     const auto i = static_cast<Eigen::Index>(order[k]);
-    tree.nearest(points.row(i).transpose(), kBorderNeighbors, neighbors);
-    const double squared_radius = convolution_radius * convolution_radius;
-    std::erase_if(neighbors, [&](const Neighbor& n) { return n.squared_distance > squared_radius; });
+    nearest_within(tree, points.row(i).transpose(), kBorderNeighbors, convolution_radius, reach_guess, neighbors);
     const Eigen::Vector3d normal = fitted_normal(points, neighbors, analysis.normals.row(i).transpose());
     result.border_samples[i] = has_empty_angle(points, i, normal, neighbors, options.border_gap, directions) ? 1 : 0;
   });

@@ -5,6 +5,9 @@
 
 #include <nanoflann.hpp>
 
+#include <cmath>
+#include <limits>
+
 namespace vcm {
 namespace {
 
@@ -91,7 +94,9 @@ void KdTree::within_radius(const Eigen::Vector3d& query, double radius,
   matches.clear();
   nanoflann::SearchParams params;
   params.sorted = false;
-  impl_->index.radiusSearch(query.data(), radius * radius, matches, params);
+  // nanoflann keeps distances strictly below its bound; the next double up makes it |p − q| ≤ radius.
+  const double bound = std::nextafter(radius * radius, std::numeric_limits<double>::infinity());
+  impl_->index.radiusSearch(query.data(), bound, matches, params);
   result.resize(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i)
     result[i] = Neighbor{impl_->row(matches[i].first), matches[i].second};
