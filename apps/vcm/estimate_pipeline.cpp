@@ -10,8 +10,6 @@
 #include "vcm/estimate/default_radii.h"
 #include "vcm/spatial/spatial_order.h"
 
-#include <tbb/parallel_for.h>
-
 #include <chrono>
 #include <algorithm>
 #include <cmath>
@@ -60,8 +58,11 @@ CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points
 }
 
 // The table of conventions.md: core fields, curvatures and features, then the optional raw V(p).
-void fill_table(const EstimateSettings& settings, const Points& points, const CovarianceList& vcm,
-                const Analysis& analysis, const Curvature& curvatures, EstimateOutput& output) {
+// `points` and output.features are in input order; the stages' results are in spatial order, and
+// input row i takes their entry rank[i].
+void fill_table(const EstimateSettings& settings, const Points& points, const std::vector<std::uint32_t>& rank,
+                const CovarianceList& vcm, const Analysis& analysis, const Curvature& curvatures,
+                EstimateOutput& output) {
   for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "l1", "l2", "l3", "edge_score", "k1", "k2", "d1x", "d1y",
                            "d1z", "d2x", "d2y", "d2z", "mean_abs_curvature"})
     output.columns.push_back({name});
@@ -77,21 +78,21 @@ void fill_table(const EstimateSettings& settings, const Points& points, const Co
   Eigen::MatrixXd& table = output.table;
   table.resize(points.rows(), static_cast<Eigen::Index>(output.columns.size()));
   table.leftCols(3) = points;
-  table.middleCols(3, 3) = analysis.normals;
-  table.middleCols(6, 3) = analysis.eigenvalues;
-  table.col(9) = analysis.edge_scores;
-  table.col(10) = curvatures.k1;
-  table.col(11) = curvatures.k2;
-  table.middleCols(12, 3) = curvatures.d1;
-  table.middleCols(15, 3) = curvatures.d2;
-  table.col(18) = curvatures.mean_abs_curvature;
+  table.middleCols(3, 3) = analysis.normals(rank, Eigen::all);
+  table.middleCols(6, 3) = analysis.eigenvalues(rank, Eigen::all);
+  table.col(9) = analysis.edge_scores(rank);
+  table.col(10) = curvatures.k1(rank);
+  table.col(11) = curvatures.k2(rank);
+  table.middleCols(12, 3) = curvatures.d1(rank, Eigen::all);
+  table.middleCols(15, 3) = curvatures.d2(rank, Eigen::all);
+  table.col(18) = curvatures.mean_abs_curvature(rank);
   table.col(19) = flags.edge.cast<double>();
   table.middleCols(20, 3) = flags.edge_directions;
   table.col(23) = flags.corner.cast<double>();
   table.col(24) = flags.boundary.cast<double>();
   if (settings.raw_vcm) {
     for (Eigen::Index i = 0; i < points.rows(); ++i) {
-      const Covariance& v = vcm[static_cast<std::size_t>(i)];
+      const Covariance& v = vcm[rank[static_cast<std::size_t>(i)]];
       table.row(i).segment(raw_column, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
     }
   }
@@ -147,47 +148,31 @@ PointCloud read_input_cloud(const std::string& input) {
 
 namespace {
 
-// Rows of `sorted` back to input order: row order[k] of the result is row k of `sorted`.
-template <class Matrix>
-Matrix in_input_order(const Matrix& sorted, const std::vector<std::uint32_t>& order) {
-  std::vector<std::uint32_t> rank(order.size());  // input row → position in `sorted`
-  for (std::size_t k = 0; k < order.size(); ++k) rank[order[k]] = static_cast<std::uint32_t>(k);
-  Matrix result(sorted.rows(), sorted.cols());
-  // Column by column, gathering (the table is column-major): writes stay sequential.
-  tbb::parallel_for(Eigen::Index{0}, sorted.cols(), [&](Eigen::Index column) {
-    for (std::size_t i = 0; i < rank.size(); ++i)
-      result(static_cast<Eigen::Index>(i), column) = sorted(static_cast<Eigen::Index>(rank[i]), column);
-  });
-  return result;
-}
-
-// The pipeline on points already in spatial order.
-EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& points);
+// The pipeline on `points`, input_points in spatial order (points.row(rank[i]) = input_points.row(i));
+// the output is in input order.
+EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& input_points, const Points& points,
+                               const std::vector<std::uint32_t>& rank);
 
 }  // namespace
 
 EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
   // Every stage reads the neighbours of each point: with the points in Morton order those reads
-  // are close in memory (1M points: features 3.6 s -> 2.8 s). Rows go back to input order;
-  // results differ from an unsorted run by floating-point summation order only.
+  // are close in memory (1M points: 27.1 s -> 22.2 s end to end). The table is gathered back
+  // into input order; results differ from an unsorted run by floating-point summation order only.
   const std::vector<std::uint32_t> order = spatial_order(points);
+  std::vector<std::uint32_t> rank(order.size());
   Points sorted(points.rows(), 3);
-  for (std::size_t k = 0; k < order.size(); ++k) sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
-  EstimateOutput output = estimate_sorted(settings, sorted);
-  output.table = in_input_order(output.table, order);
-  Features& flags = output.features;
-  flags.edge = in_input_order(flags.edge, order);
-  flags.corner = in_input_order(flags.corner, order);
-  flags.boundary = in_input_order(flags.boundary, order);
-  flags.edge_directions = in_input_order(flags.edge_directions, order);
-  flags.edge_scores = in_input_order(flags.edge_scores, order);
-  flags.border_samples = in_input_order(flags.border_samples, order);
-  return output;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
+    rank[order[k]] = static_cast<std::uint32_t>(k);
+  }
+  return estimate_sorted(settings, points, sorted, rank);
 }
 
 namespace {
 
-EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& points) {
+EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& input_points, const Points& points,
+                               const std::vector<std::uint32_t>& rank) {
   const auto start = std::chrono::steady_clock::now();
   EstimateOutput output;
   double& r = output.convolution_radius;
@@ -241,7 +226,14 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& p
   std::fprintf(stderr, "[vcm] curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points\n",
                seconds_since(start), static_cast<long long>(output.features.edge.sum()),
                static_cast<long long>(output.features.corner.sum()), static_cast<long long>(output.features.boundary.sum()));
-  fill_table(settings, points, vcm, analysis, curvatures, output);
+  Features& flags = output.features;  // into input order, as the table
+  flags.edge = flags.edge(rank).eval();
+  flags.corner = flags.corner(rank).eval();
+  flags.boundary = flags.boundary(rank).eval();
+  flags.edge_directions = flags.edge_directions(rank, Eigen::all).eval();
+  flags.edge_scores = flags.edge_scores(rank).eval();
+  flags.border_samples = flags.border_samples(rank).eval();
+  fill_table(settings, input_points, rank, vcm, analysis, curvatures, output);
   return output;
 }
 
