@@ -53,11 +53,7 @@ TEST(Convolve, BallAndHatMatchBruteForce) {
 // exact, so the ball B(x, r) is closed without rounding doubt; shifted to 1e6 as LiDAR is.
 TEST(Convolve, BallIsClosedOnAGridFarFromTheOrigin) {
   for (const double shift : {0.0, 1e6}) {
-    Points points(12 * 12 * 3, 3);
-    Eigen::Index row = 0;
-    for (int i = 0; i < 12; ++i)
-      for (int j = 0; j < 12; ++j)
-        for (int k = 0; k < 3; ++k) points.row(row++) << shift + i, shift - j, shift + k;
+    const Points points = testing::integer_grid(12, 12, 3, shift);
     const CovarianceList vcm = random_matrices(static_cast<std::size_t>(points.rows()), 12);
     for (const double r : {1.0, 2.0, 3.0}) {
       SCOPED_TRACE(::testing::Message() << "shift " << shift << ", r " << r);

@@ -14,11 +14,7 @@ namespace {
 // distances), far from the origin as LiDAR is, the points exactly at the radius are included.
 TEST(KdTree, WithinRadiusIsClosedOnAGrid) {
   for (const double shift : {0.0, 1e6}) {
-    Points points(10 * 10 * 10, 3);
-    Eigen::Index row = 0;
-    for (int i = 0; i < 10; ++i)
-      for (int j = 0; j < 10; ++j)
-        for (int k = 0; k < 10; ++k) points.row(row++) << shift + i, shift + j, shift + k;
+    const Points points = testing::integer_grid(10, 10, 10, shift);
     const KdTree tree(points);
     std::vector<Neighbor> found;
     for (const double radius : {1.0, 2.0, 3.0}) {

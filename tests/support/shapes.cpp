@@ -23,6 +23,15 @@ Points cube_volume_points(int count, double half, unsigned seed) {
   return points;
 }
 
+Points integer_grid(int nx, int ny, int nz, double shift) {
+  Points points(static_cast<Eigen::Index>(nx) * ny * nz, 3);
+  Eigen::Index row = 0;
+  for (int i = 0; i < nx; ++i)
+    for (int j = 0; j < ny; ++j)
+      for (int k = 0; k < nz; ++k) points.row(row++) << shift + i, shift + j, shift + k;
+  return points;
+}
+
 Points cube_surface_points(int count, double half, unsigned seed) {
   std::mt19937 generator(seed);
   std::uniform_real_distribution<double> uniform(-half, half);

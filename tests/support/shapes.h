@@ -20,4 +20,8 @@ Points cube_surface_points(int count, double half, unsigned seed);
 /// (side odd, so the origin is a grid point).
 Points planar_grid(int side, double spacing);
 
+/// The integer points (shift + i, shift + j, shift + k), 0 ≤ i < nx, 0 ≤ j < ny, 0 ≤ k < nz: every
+/// squared distance between them is an exact integer, even near shift = 1e6.
+Points integer_grid(int nx, int ny, int nz, double shift);
+
 }  // namespace vcm::testing
