@@ -158,7 +158,10 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
 EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
   // Every stage reads the neighbours of each point: with the points in Morton order those reads
   // are close in memory (1M points: 27.1 s -> 22.2 s end to end). The table is gathered back
-  // into input order; results differ from an unsorted run by floating-point summation order only.
+  // into input order. Results differ from an unsorted run by floating-point summation order and,
+  // where neighbours tie exactly in distance (grids), by which tied neighbour a k-nearest rule
+  // keeps: ties go by Morton position, which depends on the input order only for points closer
+  // than 2^-21 of the bounding box (equal Morton codes, ordered by row).
   const std::vector<std::uint32_t> order = spatial_order(points);
   std::vector<std::uint32_t> rank(order.size());
   Points sorted(points.rows(), 3);
@@ -180,7 +183,8 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   r = settings.convolution_radius;
   R = settings.offset_radius;
   if (r <= 0.0 || R <= 0.0) {
-    const SuggestedRadii suggested = suggest_radii(points);
+    // From the input order, as `vcm segment` derives its μ: suggest_radii samples rows by stride.
+    const SuggestedRadii suggested = suggest_radii(input_points);
     if (r <= 0.0) {
       r = suggested.convolution_radius;
       std::fprintf(stderr, "[vcm] convolution radius r = %.6g (derived: B(p,r) holds ~50 points)\n", r);

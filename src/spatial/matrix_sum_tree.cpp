@@ -155,9 +155,10 @@ struct MatrixSumTree::GroupSums {
 void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& sums) const {
   // The leaf's bounding sphere decides more queries than its box: a tilted patch of surface
   // leaves most of its box empty. Unlike the box tests, the sphere's can round the other way
-  // than the points' own, so it decides only with a margin far above the rounding error of
-  // coordinates as large as the centre's; points closer than that to the sphere are tested.
-  const double margin = 1e-13 * (sums.radius + source.center.cwiseAbs().maxCoeff());
+  // than the points' own, so it decides only with a margin far above the rounding errors of
+  // |x − c| and of the reach (relative to r + reach) and of coordinates as large as the
+  // centre's; points closer than that to the sphere are tested.
+  const double margin = 1e-13 * (sums.radius + source.reach + source.center.cwiseAbs().maxCoeff());
   const double inside = sums.radius - margin - source.reach, outside = sums.radius + margin + source.reach;
   for (std::uint32_t q = query.begin; q < query.end; ++q) {
     const Eigen::Vector3d x = positions_[q];

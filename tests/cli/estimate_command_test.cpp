@@ -4,6 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "vcm/estimate/default_radii.h"
+#include "vcm/io/read_point_cloud.h"
+
 #include <Eigen/Core>
 
 #include <algorithm>
@@ -108,6 +111,21 @@ TEST_F(EstimateCommand, PrintsDerivedRadii) {
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_NE(result.output.find("convolution radius r = "), std::string::npos) << result.output;
   EXPECT_NE(result.output.find("offset radius R = "), std::string::npos) << result.output;
+}
+
+// The radii are derived from the cloud in input order (the pipeline itself runs on a sorted
+// copy): the printed r is suggest_radii's on the file as read, which `vcm segment` also uses for
+// its μ. 3000 points, so that suggest_radii samples every third row.
+TEST_F(EstimateCommand, DerivedRadiiComeFromTheInputOrder) {
+  const std::string input = sphere_xyz(3000);
+  const RunResult result = run_vcm("estimate " + input + " -o " + (folder_ / "out.ply").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const std::string key = "convolution radius r = ";
+  const std::size_t at = result.output.find(key);
+  ASSERT_NE(at, std::string::npos) << result.output;
+  const double printed = std::stod(result.output.substr(at + key.size()));
+  const double expected = vcm::suggest_radii(vcm::read_point_cloud(input).positions).convolution_radius;
+  EXPECT_NEAR(printed, expected, 1e-5 * expected) << result.output;
 }
 
 struct BadCase {
