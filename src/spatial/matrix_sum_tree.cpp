@@ -12,7 +12,7 @@
 namespace vcm::detail {
 namespace {
 
-constexpr std::uint32_t kLeafSize = 8;
+constexpr std::uint32_t kLeafSize = 16;
 // Query groups: the subtrees of at most this many points whose parent holds more. A fixed rule,
 // so that the order in which each point's sum is accumulated does not depend on the thread count.
 constexpr std::uint32_t kGroupPoints = 256;
@@ -160,12 +160,14 @@ void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& 
   // centre's; points closer than that to the sphere are tested.
   const double margin = 1e-13 * (sums.radius + source.reach + source.center.cwiseAbs().maxCoeff());
   const double inside = sums.radius - margin - source.reach, outside = sums.radius + margin + source.reach;
+  // Compared squared (no square root per pair); a negative `inside` admits no query.
+  const double squared_inside = inside > 0.0 ? inside * inside : -1.0, squared_outside = outside * outside;
   for (std::uint32_t q = query.begin; q < query.end; ++q) {
     const Eigen::Vector3d x = positions_[q];
-    const double to_center = (x - source.center).norm();
-    if (to_center > outside) continue;
+    const double squared_to_center = (x - source.center).squaredNorm();
+    if (squared_to_center > squared_outside) continue;
     PackedSymmetric total = sums.point_sums[q - sums.first_point];  // a local copy stays in registers
-    if (sums.ball && to_center <= inside) {
+    if (sums.ball && squared_to_center <= squared_inside) {
       accumulate(total, source.sum);  // eq. 2.2: the whole leaf lies in B(x, r)
     } else if (sums.ball) {
       // Without branches: about half of a straddling leaf's points lie inside, so a test per
