@@ -10,6 +10,9 @@
 #include "vcm/estimate/default_radii.h"
 #include "vcm/spatial/spatial_order.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <chrono>
 #include <algorithm>
 #include <cmath>
@@ -77,25 +80,31 @@ void fill_table(const EstimateSettings& settings, const Points& points, const st
   const Features& flags = output.features;
   Eigen::MatrixXd& table = output.table;
   table.resize(points.rows(), static_cast<Eigen::Index>(output.columns.size()));
-  table.leftCols(3) = points;
-  table.middleCols(3, 3) = analysis.normals(rank, Eigen::all);
-  table.middleCols(6, 3) = analysis.eigenvalues(rank, Eigen::all);
-  table.col(9) = analysis.edge_scores(rank);
-  table.col(10) = curvatures.k1(rank);
-  table.col(11) = curvatures.k2(rank);
-  table.middleCols(12, 3) = curvatures.d1(rank, Eigen::all);
-  table.middleCols(15, 3) = curvatures.d2(rank, Eigen::all);
-  table.col(18) = curvatures.mean_abs_curvature(rank);
-  table.col(19) = flags.edge.cast<double>();
-  table.middleCols(20, 3) = flags.edge_directions;
-  table.col(23) = flags.corner.cast<double>();
-  table.col(24) = flags.boundary.cast<double>();
-  if (settings.raw_vcm) {
-    for (Eigen::Index i = 0; i < points.rows(); ++i) {
-      const Covariance& v = vcm[rank[static_cast<std::size_t>(i)]];
+  // Row by row, in parallel: row i reads entry rank[i] of every stage's result, whose fields lie
+  // side by side in its row-major arrays (1M points: 0.8 s column by column on one thread).
+  const auto fill_row = [&](Eigen::Index i) {
+    const Eigen::Index j = rank[static_cast<std::size_t>(i)];
+    table.row(i).head(3) = points.row(i);
+    table.row(i).segment(3, 3) = analysis.normals.row(j);
+    table.row(i).segment(6, 3) = analysis.eigenvalues.row(j);
+    table(i, 9) = analysis.edge_scores[j];
+    table(i, 10) = curvatures.k1[j];
+    table(i, 11) = curvatures.k2[j];
+    table.row(i).segment(12, 3) = curvatures.d1.row(j);
+    table.row(i).segment(15, 3) = curvatures.d2.row(j);
+    table(i, 18) = curvatures.mean_abs_curvature[j];
+    table(i, 19) = flags.edge[i];
+    table.row(i).segment(20, 3) = flags.edge_directions.row(i);
+    table(i, 23) = flags.corner[i];
+    table(i, 24) = flags.boundary[i];
+    if (settings.raw_vcm) {
+      const Covariance& v = vcm[static_cast<std::size_t>(j)];
       table.row(i).segment(raw_column, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
     }
-  }
+  };
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 4096), [&](const tbb::blocked_range<Eigen::Index>& rows) {
+    for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) fill_row(i);
+  });
 }
 
 }  // namespace
