@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -62,18 +63,31 @@ void nearest_within(const KdTree& tree, const Eigen::Vector3d& x, int count, dou
     reach = std::min(radius, 1.6 * reach);
   }
   if (static_cast<int>(found.size()) > count) {
-    // The count-th smallest (distance, row), then a pass that keeps what does not exceed it.
-    thread_local std::vector<std::pair<double, Eigen::Index>> keys;
-    keys.clear();
-    for (const Neighbor& neighbor : found) keys.emplace_back(neighbor.squared_distance, neighbor.index);
-    std::nth_element(keys.begin(), keys.begin() + (count - 1), keys.end());
-    const std::pair<double, Eigen::Index> last = keys[static_cast<std::size_t>(count - 1)];
-    std::erase_if(found, [&](const Neighbor& n) { return std::make_pair(n.squared_distance, n.index) > last; });
+    // The count-th smallest distance (a selection on plain doubles), then a pass that keeps the
+    // samples closer than it and, of those exactly at it, the ones with the smallest rows.
+    thread_local std::vector<double> distances;
+    distances.clear();
+    for (const Neighbor& neighbor : found) distances.push_back(neighbor.squared_distance);
+    std::nth_element(distances.begin(), distances.begin() + (count - 1), distances.end());
+    const double last = distances[static_cast<std::size_t>(count - 1)];
+    const auto closer = std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
+    Eigen::Index last_row = std::numeric_limits<Eigen::Index>::max();  // every tie kept: the usual case
+    if (std::count(distances.begin(), distances.end(), last) > count - closer) {
+      thread_local std::vector<Eigen::Index> tied;
+      tied.clear();
+      for (const Neighbor& neighbor : found)
+        if (neighbor.squared_distance == last) tied.push_back(neighbor.index);
+      std::nth_element(tied.begin(), tied.begin() + (count - closer - 1), tied.end());
+      last_row = tied[static_cast<std::size_t>(count - closer - 1)];
+    }
+    std::erase_if(found, [&](const Neighbor& n) {
+      return n.squared_distance > last || (n.squared_distance == last && n.index > last_row);
+    });
   }
   // Next time aim a little beyond the count-th sample, so one search usually suffices.
   double farthest = 0.0;
   for (const Neighbor& neighbor : found) farthest = std::max(farthest, neighbor.squared_distance);
-  if (!found.empty()) guess = 1.25 * std::sqrt(farthest);
+  if (!found.empty()) guess = 1.12 * std::sqrt(farthest);
 }
 
 // Directions in the tangent plane are binned by the pseudo-angle of (a, b): the "diamond angle"
