@@ -56,7 +56,7 @@ constexpr int kLockGridCellsPerAxis = 50;  // CGAL's examples use 50; 125k locks
 struct Sites {
   std::vector<Eigen::Index> site_of;          // #P: smallest row of the group
   std::vector<int> copy_count;                // #P: size of the group
-  std::vector<Eigen::Index> representatives;  // the smallest row of each group, in sorted order
+  std::vector<Eigen::Index> representatives;  // the smallest row of each group, in row order
   bool has_copies = false;
 };
 
@@ -103,6 +103,10 @@ Sites group_duplicates(const Points& points) {
     sites.has_copies = sites.has_copies || end - begin > 1;
     begin = end;
   }
+  // In row order: callers pass spatially ordered rows (the CLI sorts them), and the sites'
+  // nearest-neighbour queries then read neighbouring memory (1M points: 0.9 s -> 0.4 s). CGAL
+  // sorts its input itself, and the triangulation of sites in general position is unique.
+  tbb::parallel_sort(sites.representatives.begin(), sites.representatives.end());
   return sites;
 }
 
