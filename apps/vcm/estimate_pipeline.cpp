@@ -160,30 +160,6 @@ namespace {
 // The pipeline on `points`, input_points in spatial order (points.row(rank[i]) = input_points.row(i));
 // the output is in input order.
 EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& input_points, const Points& points,
-                               const std::vector<std::uint32_t>& rank);
-
-}  // namespace
-
-EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
-  // Every stage reads the neighbours of each point: with the points in Morton order those reads
-  // are close in memory (1M points: 27.1 s -> 22.2 s end to end). The table is gathered back
-  // into input order. Results differ from an unsorted run by floating-point summation order and,
-  // where neighbours tie exactly in distance (grids), by which tied neighbour a k-nearest rule
-  // keeps: ties go by Morton position, which depends on the input order only for points closer
-  // than 2^-21 of the bounding box (equal Morton codes, ordered by row).
-  const std::vector<std::uint32_t> order = spatial_order(points);
-  std::vector<std::uint32_t> rank(order.size());
-  Points sorted(points.rows(), 3);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
-    rank[order[k]] = static_cast<std::uint32_t>(k);
-  }
-  return estimate_sorted(settings, points, sorted, rank);
-}
-
-namespace {
-
-EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& input_points, const Points& points,
                                const std::vector<std::uint32_t>& rank) {
   const auto start = std::chrono::steady_clock::now();
   EstimateOutput output;
@@ -251,5 +227,22 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
 }
 
 }  // namespace
+
+EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Points& points) {
+  // Every stage reads the neighbours of each point: with the points in Morton order those reads
+  // are close in memory (1M points: 27.1 s -> 22.2 s end to end). The table is gathered back
+  // into input order. Results differ from an unsorted run by floating-point summation order and,
+  // where neighbours tie exactly in distance (grids), by which tied neighbour a k-nearest rule
+  // keeps: ties go by Morton position, which depends on the input order only for points closer
+  // than 2^-21 of the bounding box (equal Morton codes, ordered by row).
+  const std::vector<std::uint32_t> order = spatial_order(points);
+  std::vector<std::uint32_t> rank(order.size());
+  Points sorted(points.rows(), 3);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
+    rank[order[k]] = static_cast<std::uint32_t>(k);
+  }
+  return estimate_sorted(settings, points, sorted, rank);
+}
 
 }  // namespace vcm::cli

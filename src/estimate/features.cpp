@@ -2,6 +2,7 @@
 #include "vcm/estimate/features.h"
 
 #include "common/parallel.h"
+#include "common/pseudo_angle.h"
 #include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -90,15 +91,14 @@ void nearest_within(const KdTree& tree, const Eigen::Vector3d& x, int count, dou
   if (!found.empty()) guess = 1.12 * std::sqrt(farthest);
 }
 
-// Directions in the tangent plane are binned by the pseudo-angle of (a, b): the "diamond angle"
-// t ∈ [0, 4), increasing with the angle, 1 per quadrant, without trigonometry. kAngleBins equal
-// bins of t; bin k spans the angles [bin_start(k), bin_start(k + 1)).
+// Directions in the tangent plane are binned by their pseudo-angle (common/pseudo_angle.h) taken
+// in [0, 4): t increases with the angle from 0 to 2π, 1 per quadrant, without trigonometry.
+// kAngleBins equal bins of t; bin k spans the angles [bin_start(k), bin_start(k + 1)).
 constexpr int kAngleBins = 16;
 
-double diamond_angle(double a, double b) {
-  const double sum = std::abs(a) + std::abs(b);  // > 0: near-zero directions are dropped first
-  if (b >= 0.0) return a >= 0.0 ? b / sum : 1.0 - a / sum;
-  return a < 0.0 ? 2.0 - b / sum : 3.0 + a / sum;
+double full_turn_pseudo_angle(double a, double b) {
+  const double t = detail::pseudo_angle(b, a);  // in [−2, 2], atan2's cut at π
+  return t < 0.0 ? t + 4.0 : t;
 }
 
 // The angle (radians) where bin k starts: within a quadrant t = tan φ / (1 + tan φ).
@@ -142,7 +142,7 @@ bool has_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d
     const double a = offset.dot(u), b = offset.dot(v);
     if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;  // duplicate or on the normal
     directions.emplace_back(a, b);
-    occupied[std::min(kAngleBins - 1, static_cast<int>(diamond_angle(a, b) * (kAngleBins / 4)))] = true;
+    occupied[std::min(kAngleBins - 1, static_cast<int>(full_turn_pseudo_angle(a, b) * (kAngleBins / 4)))] = true;
   }
   if (directions.size() < 3) return true;
   // Most samples are surrounded: the bound settles them without sorting. The margin covers the

@@ -7,6 +7,8 @@
 // few dozen vertices, so the linear scans are cheaper than maintaining adjacency.
 #include "vcm/voronoi/convex_cell.h"
 
+#include "common/pseudo_angle.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -23,15 +25,6 @@ void append_unless_duplicate(std::vector<Eigen::Vector3d>& points, const Eigen::
   points.push_back(point);
 }
 
-// A strictly increasing function of atan2(y, x) on (−π, π], in [−2, 2], without trigonometry:
-// sorting by it orders directions exactly as atan2 does.
-double pseudo_angle(double y, double x) {
-  const double sum = std::abs(x) + std::abs(y);
-  if (sum == 0.0) return 0.0;
-  const double turn = 1.0 - x / sum;  // 0 at angle 0, 1 at ±π/2, 2 at ±π
-  return y < 0.0 ? -turn : turn;
-}
-
 // Orders the cut points counter-clockwise about `normal` (they are in convex position).
 void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal) {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -43,7 +36,7 @@ void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::V
   by_angle.clear();
   for (const Eigen::Vector3d& point : points) {
     const Eigen::Vector3d offset = point - centroid;
-    by_angle.emplace_back(pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), point);
+    by_angle.emplace_back(detail::pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), point);
   }
   std::sort(by_angle.begin(), by_angle.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
