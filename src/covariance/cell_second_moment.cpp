@@ -64,6 +64,7 @@ struct FaceSums {
 struct FaceConstants {
   double h, radius, disc_radius;
   double cos_at_disc, sin_at_disc;  // c and σ at s = a
+  double disc_distance;             // √(h² + a²): R, or h when the plane misses the ball
   double inside_nn, inside_ne, inside_ee;  // W_in(a) coefficients
   double sphere_scale;                     // R⁵/15
 };
@@ -81,10 +82,12 @@ FaceConstants face_constants(double h, double radius) {
     k.inside_nn = h * h * h * a * a / 10.0;
     k.inside_ne = h * h * a * a * a / 15.0;
     k.inside_ee = h * a * a * a * a / 20.0;
+    k.disc_distance = radius;
   } else {
     k.disc_radius = 0.0;  // the whole face lies outside the ball: W(0) = 0
     k.cos_at_disc = 1.0;
     k.sin_at_disc = 0.0;
+    k.disc_distance = h;
   }
   return k;
 }
@@ -104,24 +107,47 @@ void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const E
 // Edge piece outside the ball (s ≥ a): W(s) − W(a) scaled by R⁵/5, plus W_in(a), times κ/s².
 // e eᵀ = y yᵀ/s² and e = y/s, so the node loop needs no unit vector; the 6 distinct entries of
 // the symmetric part are summed and expanded once per panel.
+// W(s) − W(a) subtracts nearly equal terms where c is close to c_a. On a face beyond the ball
+// (a = 0, c_a = 1) that is all of its part around the foot, and a thin cell ending on such a face
+// around its foot — R = 20, a cell along a coordinate axis — lost 7 digits there (1.2e-7 relative
+// against a closed form, the cube faces' share summed over a whole turn). `factored` computes the
+// differences without subtraction:
+//   c_a − c = h (s² − a²)/(u_a u (u + u_a)),   σ − σ_a = h² (s² − a²)/(u_a u (s u_a + a u)),
+// u = √(h² + s²), u_a = √(h² + a²), and 3 − (c_a² + c_a c + c²) = 2σ_a² + σ² + c_a (c_a − c).
+// It costs 13% more per node, so faces that cut the ball (whose pieces near the circle are short
+// and contribute little) keep the direct form: on the icosahedron clouds the two agree to 1e-11.
+template <bool factored>
 void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
                        double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
   const double length = t1 - t0;
-  const double ca = k.cos_at_disc, sa = k.sin_at_disc;
-  const double ca3 = ca * ca * ca, sa3 = sa * sa * sa;
+  const double ca = k.cos_at_disc, sa = k.sin_at_disc, ua = k.disc_distance;
+  const double a = k.disc_radius, a2 = a * a, inv_ua = 1.0 / ua;
   const double h2 = k.h * k.h;
   double nn = 0.0, ne[3] = {0.0, 0.0, 0.0}, ee[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
     const Eigen::Vector3d y = y0 + (t0 + rule.nodes[i] * length) * d;
     const double s2 = y.squaredNorm();
     const double s = std::sqrt(s2);
-    const double inv_root_u = 1.0 / std::sqrt(h2 + s2);
+    const double u = std::sqrt(h2 + s2);
+    const double inv_root_u = 1.0 / u;
     const double c = k.h * inv_root_u;
     const double sigma = s * inv_root_u;
-    const double c3 = c * c * c;
-    const double alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
-    const double alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa3) + k.inside_ne;
-    const double alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
+    double alpha_nn, alpha_ne, alpha_ee;
+    if constexpr (factored) {
+      const double beyond = std::max(0.0, s2 - a2) * inv_root_u * inv_ua;  // (s² − a²)/(u_a u)
+      const double sum_u = u + ua, sum_su = s * ua + a * u;
+      const double shared = beyond / (sum_u * sum_su);  // one division for both denominators
+      const double ca_minus_c = k.h * shared * sum_su;
+      const double sigma_minus_sa = h2 * shared * sum_u;
+      alpha_nn = k.sphere_scale * ca_minus_c * (ca * ca + ca * c + c * c) + k.inside_nn;
+      alpha_ne = k.sphere_scale * sigma_minus_sa * (sigma * sigma + sigma * sa + sa * sa) + k.inside_ne;
+      alpha_ee = k.sphere_scale * ca_minus_c * (2.0 * sa * sa + sigma * sigma + ca * ca_minus_c) + k.inside_ee;
+    } else {
+      const double c3 = c * c * c, ca3 = ca * ca * ca;
+      alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
+      alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa * sa * sa) + k.inside_ne;
+      alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
+    }
     const double w = rule.weights[i] / s2;  // × length κ, once per panel
     nn += w * alpha_nn;
     const double w_ne = w * alpha_ne / s, w_ee = w * alpha_ee / s2;
@@ -166,8 +192,11 @@ void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const 
       const double step = s_start / d_norm;
       const double end = (to - start) * direction <= 1.5 * step ? to : start + direction * step;
       const double length = std::abs(end - start) * d_norm;
-      add_outside_panel(k, y0, d, kappa, std::min(start, end), std::max(start, end),
-                        gauss_rule(nodes_for(length, s_start)), sums);
+      const GaussRule& rule = gauss_rule(nodes_for(length, s_start));
+      if (k.disc_radius > 0.0)
+        add_outside_panel<false>(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
+      else
+        add_outside_panel<true>(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
       start = end;
     }
   };
