@@ -109,8 +109,8 @@ void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const E
 // the symmetric part are summed and expanded once per panel.
 // W(s) − W(a) subtracts nearly equal terms where c is close to c_a. On a face beyond the ball
 // (a = 0, c_a = 1) that is all of its part around the foot, and a thin cell ending on such a face
-// around its foot — R = 20, a cell along a coordinate axis — lost 7 digits there (1.2e-7 relative
-// against a closed form, the cube faces' share summed over a whole turn). `factored` computes the
+// around its foot — R = 20, a cell along a coordinate axis — lost 7 digits there (1.5e-7 relative
+// against a quadrature of the prism ∩ ball, the cube faces' share summed over a whole turn). `factored` computes the
 // differences without subtraction:
 //   c_a − c = h (s² − a²)/(u_a u (u + u_a)),   σ − σ_a = h² (s² − a²)/(u_a u (s u_a + a u)),
 // u = √(h² + s²), u_a = √(h² + a²), and 3 − (c_a² + c_a c + c²) = 2σ_a² + σ² + c_a (c_a − c).

@@ -90,12 +90,10 @@ Sites group_duplicates(const Points& points) {
   Sites sites;
   sites.site_of.resize(order.size());
   sites.copy_count.resize(order.size());
-  sites.representatives.reserve(order.size());
   for (std::size_t begin = 0; begin < order.size();) {
     std::size_t end = begin + 1;
     while (end < order.size() && points.row(order[end]) == points.row(order[begin])) ++end;
     const Eigen::Index representative = order[begin];  // the smallest row: ties were ordered by row
-    sites.representatives.push_back(representative);
     for (std::size_t k = begin; k < end; ++k) {
       sites.site_of[static_cast<std::size_t>(order[k])] = representative;
       sites.copy_count[static_cast<std::size_t>(order[k])] = static_cast<int>(end - begin);
@@ -103,10 +101,12 @@ Sites group_duplicates(const Points& points) {
     sites.has_copies = sites.has_copies || end - begin > 1;
     begin = end;
   }
-  // In row order: callers pass spatially ordered rows (the CLI sorts them), and the sites'
-  // nearest-neighbour queries then read neighbouring memory (1M points: 0.9 s -> 0.4 s). CGAL
-  // sorts its input itself, and the triangulation of sites in general position is unique.
-  tbb::parallel_sort(sites.representatives.begin(), sites.representatives.end());
+  // The representatives are the rows that are their own site, taken in row order: callers pass
+  // spatially ordered rows (the CLI sorts them), and the sites' nearest-neighbour queries then
+  // read neighbouring memory (1M points: 0.9 s -> 0.6 s). CGAL sorts its input itself, and the
+  // triangulation of sites in general position is unique.
+  for (std::size_t row = 0; row < order.size(); ++row)
+    if (sites.site_of[row] == static_cast<Eigen::Index>(row)) sites.representatives.push_back(static_cast<Eigen::Index>(row));
   return sites;
 }
 
