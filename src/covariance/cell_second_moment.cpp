@@ -246,9 +246,10 @@ Covariance cell_second_moment(const ConvexCell& cell, double radius) {
     if (face.offset <= 0.0) continue;  // the site lies on this face: its cone has no volume
     const FaceConstants constants = face_constants(face.offset, radius);
     FaceSums sums;
-    const std::size_t count = face.polygon.size();
-    for (std::size_t i = 0; i < count; ++i)
-      add_edge(constants, face.normal, face.polygon[i], face.polygon[(i + 1) % count], sums);
+    const std::span<const std::uint32_t> loop = cell.loop(face);
+    const std::vector<Eigen::Vector3d>& vertices = cell.vertices();
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      add_edge(constants, face.normal, vertices[loop[i]], vertices[loop[i + 1 == loop.size() ? 0 : i + 1]], sums);
     const Eigen::Vector3d& n = face.normal;
     total += sums.nn * (n * n.transpose()) + n * sums.ne.transpose() + sums.ne * n.transpose() + sums.ee;
   }

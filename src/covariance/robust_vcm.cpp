@@ -88,8 +88,7 @@ void integrate_cell(const Points& points, Eigen::Index site, const DelaunayNeigh
   // The cell's bounding box (exact cell ∩ cube), then the lattice index range inside it.
   detail::clip_by_neighbors(points, site, first, last, offset_radius, polytope);
   Eigen::Vector3d low = Eigen::Vector3d::Constant(offset_radius), high = Eigen::Vector3d::Constant(-offset_radius);
-  for (const CellFace& face : polytope.faces())
-    for (const Eigen::Vector3d& vertex : face.polygon) low = low.cwiseMin(vertex), high = high.cwiseMax(vertex);
+  for (const Eigen::Vector3d& vertex : polytope.vertices()) low = low.cwiseMin(vertex), high = high.cwiseMax(vertex);
   const double h = lattice.spacing;
   const Eigen::Vector3d start = lattice.origin - p;  // node (0,0,0) relative to p
   Eigen::Array3i first_index, last_index;

@@ -1,10 +1,13 @@
-// src/voronoi/convex_cell.cpp — face-by-face clipping of a convex polytope.
+// src/voronoi/convex_cell.cpp — clipping of a convex polytope stored as shared vertices and faces.
 //
 // Why faces and not a vertex graph: cells of regular samplings (grids, co-spherical points) have
-// vertices where more than three planes meet. Clipping each face polygon on its own
+// vertices where more than three planes meet. Clipping each face's loop on its own
 // (Sutherland–Hodgman) with one tolerance for "on the plane" handles those without topology
-// repair; the new face is the convex polygon of the cut points, ordered by angle. Cells have a
-// few dozen vertices, so the linear scans are cheaper than maintaining adjacency.
+// repair; the new face is the convex polygon of the points on the plane, ordered by angle. The
+// faces index one vertex list, so a plane costs one signed distance per vertex (a cell of a
+// surface sample has about 20 vertices and 54 face corners) and a cut edge yields one new vertex,
+// shared by its two faces. Cells have a few dozen vertices, so linear scans beat any adjacency
+// structure.
 #include "vcm/voronoi/convex_cell.h"
 
 #include "common/pseudo_angle.h"
@@ -13,188 +16,197 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace vcm {
 namespace {
 
-void append_unless_duplicate(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& point,
-                             double tolerance) {
-  for (const Eigen::Vector3d& existing : points) {
-    if ((existing - point).cwiseAbs().maxCoeff() <= tolerance) return;
-  }
-  points.push_back(point);
-}
+constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-// Orders the cut points counter-clockwise about `normal` (they are in convex position).
-void sort_counter_clockwise(std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& normal) {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& point : points) centroid += point;
-  centroid /= static_cast<double>(points.size());
-  const Eigen::Vector3d axis_u = (points.front() - centroid).normalized();
-  const Eigen::Vector3d axis_v = normal.cross(axis_u);
-  thread_local std::vector<std::pair<double, Eigen::Vector3d>> by_angle;
-  by_angle.clear();
-  for (const Eigen::Vector3d& point : points) {
-    const Eigen::Vector3d offset = point - centroid;
-    by_angle.emplace_back(detail::pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), point);
-  }
-  std::sort(by_angle.begin(), by_angle.end(),
-            [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (std::size_t i = 0; i < points.size(); ++i) points[i] = by_angle[i].second;
-}
+// A plane that nearly coincides with a face — the bisectors of two samples 1e-12 apart, seen
+// from a third — lies within the tolerance band of that face's vertices, so each face would take
+// its own in/out decisions and the polytope would tear (measured on a cloud with a copy of every
+// sample 1e-12 away: V off by up to 40%). Where it stays within kCoincidentBand tolerances of the
+// face's plane over the whole cell (checked at every vertex: the gap between two planes is
+// affine), it can only shave a sliver that thin (1e-9 R) off the cell, and it is skipped. 1000
+// measured best: copies 1e-13 to 1e-8 apart then match the slicing reference to 4e-9 (100 left
+// 2e-6 at 1e-11; 10000 costs accuracy at 1e-9).
+constexpr double kCoincidentBand = 1000.0;
 
 }  // namespace
 
-std::vector<Eigen::Vector3d> ConvexCell::take_spare_polygon() {
-  if (spare_polygons_.empty()) return {};
-  std::vector<Eigen::Vector3d> polygon = std::move(spare_polygons_.back());
-  spare_polygons_.pop_back();
-  polygon.clear();
-  return polygon;
-}
-
-void ConvexCell::recycle_faces_from(std::size_t first) {
-  for (std::size_t f = first; f < faces_.size(); ++f) spare_polygons_.push_back(std::move(faces_[f].polygon));
-  faces_.resize(first);
-}
-
 void ConvexCell::reset_to_cube(double half_side) {
-  recycle_faces_from(0);
   const double s = half_side;
-  // Each face listed counter-clockwise seen from outside.
-  const auto add = [&](const Eigen::Vector3d& normal, std::initializer_list<Eigen::Vector3d> loop) {
-    std::vector<Eigen::Vector3d> polygon = take_spare_polygon();
-    polygon.assign(loop);
-    faces_.push_back(CellFace{normal, s, std::move(polygon)});
-  };
   using V = Eigen::Vector3d;
-  add(V(1, 0, 0), {V(s, -s, -s), V(s, s, -s), V(s, s, s), V(s, -s, s)});
-  add(V(-1, 0, 0), {V(-s, -s, -s), V(-s, -s, s), V(-s, s, s), V(-s, s, -s)});
-  add(V(0, 1, 0), {V(-s, s, -s), V(-s, s, s), V(s, s, s), V(s, s, -s)});
-  add(V(0, -1, 0), {V(-s, -s, -s), V(s, -s, -s), V(s, -s, s), V(-s, -s, s)});
-  add(V(0, 0, 1), {V(-s, -s, s), V(s, -s, s), V(s, s, s), V(-s, s, s)});
-  add(V(0, 0, -1), {V(-s, -s, -s), V(-s, s, -s), V(s, s, -s), V(s, -s, -s)});
+  vertices_.assign({V(-s, -s, -s), V(s, -s, -s), V(s, s, -s), V(-s, s, -s),  //
+                    V(-s, -s, s), V(s, -s, s), V(s, s, s), V(-s, s, s)});
+  // Each loop counter-clockwise seen from outside.
+  loops_.assign({1, 2, 6, 5,    // +x
+                 0, 4, 7, 3,    // −x
+                 3, 7, 6, 2,    // +y
+                 0, 1, 5, 4,    // −y
+                 4, 5, 6, 7,    // +z
+                 0, 3, 2, 1});  // −z
+  const V normals[6] = {V(1, 0, 0), V(-1, 0, 0), V(0, 1, 0), V(0, -1, 0), V(0, 0, 1), V(0, 0, -1)};
+  faces_.clear();
+  for (std::uint32_t f = 0; f < 6; ++f) faces_.push_back(CellFace{normals[f], s, 4 * f, 4});
+}
+
+bool ConvexCell::coincides_with_a_face(const Eigen::Vector3d& unit_normal, double tolerance) const {
+  for (const CellFace& face : faces_) {
+    if (unit_normal.dot(face.normal) < 1.0 - 1e-10) continue;  // not parallel to a few 1e-5
+    bool coincident = true;
+    for (std::size_t v = 0; v < vertices_.size() && coincident; ++v) {
+      const double gap = distances_[v] - (face.normal.dot(vertices_[v]) - face.offset);
+      coincident = std::abs(gap) <= kCoincidentBand * tolerance;
+    }
+    if (coincident) return true;
+  }
+  return false;
+}
+
+std::uint32_t ConvexCell::crossing(std::uint32_t a, std::uint32_t b) {
+  const std::uint32_t low = std::min(a, b), high = std::max(a, b);
+  for (std::size_t k = 0; k < crossings_.size(); k += 3) {
+    if (crossings_[k] == low && crossings_[k + 1] == high) return crossings_[k + 2];
+  }
+  // Computed from the lower index, so both faces of the edge get the same point. One end is
+  // strictly inside and the other strictly outside the tolerance band: the fraction is in (0, 1).
+  const double d_low = distances_[low], d_high = distances_[high];
+  const auto index = static_cast<std::uint32_t>(next_vertices_.size());
+  next_vertices_.push_back(vertices_[low] + (d_low / (d_low - d_high)) * (vertices_[high] - vertices_[low]));
+  crossings_.push_back(low);
+  crossings_.push_back(high);
+  crossings_.push_back(index);
+  cut_.push_back(index);
+  return index;
+}
+
+// The new face: the points on the plane, in convex position, ordered counter-clockwise about
+// unit_normal by their angle around the centroid.
+void ConvexCell::add_cut_face(const Eigen::Vector3d& unit_normal, double unit_offset) {
+  if (cut_.size() < 3) return;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const std::uint32_t index : cut_) centroid += next_vertices_[index];
+  centroid /= static_cast<double>(cut_.size());
+  const Eigen::Vector3d axis_u = (next_vertices_[cut_.front()] - centroid).normalized();
+  const Eigen::Vector3d axis_v = unit_normal.cross(axis_u);
+  // A face has a handful of points: insertion sort on (angle, index) pairs.
+  std::pair<double, std::uint32_t> by_angle[64];
+  std::vector<std::pair<double, std::uint32_t>> many;  // more than 64 points: only degenerate inputs
+  std::pair<double, std::uint32_t>* sorted = by_angle;
+  if (cut_.size() > 64) {
+    many.resize(cut_.size());
+    sorted = many.data();
+  }
+  for (std::size_t k = 0; k < cut_.size(); ++k) {
+    const Eigen::Vector3d offset = next_vertices_[cut_[k]] - centroid;
+    const std::pair<double, std::uint32_t> entry{detail::pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), cut_[k]};
+    std::size_t j = k;
+    for (; j > 0 && sorted[j - 1].first > entry.first; --j) sorted[j] = sorted[j - 1];
+    sorted[j] = entry;
+  }
+  const auto first = static_cast<std::uint32_t>(next_loops_.size());
+  for (std::size_t k = 0; k < cut_.size(); ++k) next_loops_.push_back(sorted[k].second);
+  next_faces_.push_back(CellFace{unit_normal, unit_offset, first, static_cast<std::uint32_t>(cut_.size())});
+}
+
+// A vertex on the plane whose faces were all dropped, with too few points for a new face, belongs
+// to no face any more (degenerate cuts only): it is removed so that vertices() holds only corners.
+void ConvexCell::drop_unreferenced_vertices() {
+  renumbered_.assign(next_vertices_.size(), kNone);
+  for (const std::uint32_t index : next_loops_) renumbered_[index] = 0;
+  std::uint32_t kept = 0;
+  for (std::size_t v = 0; v < next_vertices_.size(); ++v) {
+    if (renumbered_[v] == kNone) continue;
+    next_vertices_[kept] = next_vertices_[v];
+    renumbered_[v] = kept++;
+  }
+  if (kept == next_vertices_.size()) return;
+  next_vertices_.resize(kept);
+  for (std::uint32_t& index : next_loops_) index = renumbered_[index];
 }
 
 bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double tolerance) {
   const double length = normal.norm();
   const Eigen::Vector3d unit_normal = normal / length;
   const double unit_offset = offset / length;
-  const auto signed_distance = [&](const Eigen::Vector3d& x) {
-    return unit_normal.dot(x) - unit_offset;
-  };
 
-  // A plane that nearly coincides with a face — the bisectors of two samples 1e-12 apart, seen
-  // from a third — lies within the tolerance band of that face's vertices, so each face would
-  // take its own in/out decisions and the polytope would tear (measured on a cloud with a copy
-  // of every sample 1e-12 away: V off by up to 40%). Where it stays within kCoincidentBand
-  // tolerances of the face's plane over the whole cell (checked at every vertex: the gap between
-  // two planes is affine), it can only shave a sliver that thin (1e-9 R) off the cell, and it is
-  // skipped. 1000 measured best: copies 1e-13 to 1e-8 apart then match the slicing reference to
-  // 4e-9 (100 left 2e-6 at 1e-11; 10000 costs accuracy at 1e-9).
-  constexpr double kCoincidentBand = 1000.0;
-  for (const CellFace& face : faces_) {
-    if (unit_normal.dot(face.normal) < 1.0 - 1e-10) continue;  // not parallel to a few 1e-5
-    bool coincident = true;
-    for (const CellFace& other : faces_) {
-      for (const Eigen::Vector3d& vertex : other.polygon) {
-        const double gap = signed_distance(vertex) - (face.normal.dot(vertex) - face.offset);
-        if (std::abs(gap) > kCoincidentBand * tolerance) {
-          coincident = false;
-          break;
-        }
-      }
-      if (!coincident) break;
-    }
-    if (coincident) return false;
-  }
-
-  // Each vertex's signed distance, once: face f's start at distance_begin_[f].
-  distances_.clear();
-  distance_begin_.clear();
+  const std::size_t vertex_count = vertices_.size();
+  distances_.resize(vertex_count);
   bool any_outside = false;
-  for (const CellFace& face : faces_) {
-    distance_begin_.push_back(distances_.size());
-    for (const Eigen::Vector3d& vertex : face.polygon) {
-      const double distance = signed_distance(vertex);
-      any_outside = any_outside || distance > tolerance;
-      distances_.push_back(distance);
-    }
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    distances_[v] = unit_normal.dot(vertices_[v]) - unit_offset;
+    any_outside = any_outside || distances_[v] > tolerance;
   }
-  if (!any_outside) return false;
+  if (!any_outside || coincides_with_a_face(unit_normal, tolerance)) return false;
 
-  cut_points_.clear();
-  std::size_t kept = 0;
-  for (std::size_t f = 0; f < faces_.size(); ++f) {
-    std::vector<Eigen::Vector3d>& polygon = faces_[f].polygon;
-    const double* distance = distances_.data() + distance_begin_[f];
-    const std::size_t count = polygon.size();
-    // Faces the plane leaves alone — every vertex inside, none within the tolerance of the plane
-    // — are kept as they are (clipping them would copy the same polygon).
-    bool untouched = true;
-    for (std::size_t i = 0; i < count && untouched; ++i) untouched = distance[i] < -tolerance;
-    if (untouched) {
-      if (kept != f) std::swap(faces_[kept], faces_[f]);
-      ++kept;
+  // Vertices inside or on the plane keep their order; those beyond it go.
+  next_vertices_.clear();
+  renumbered_.resize(vertex_count);
+  cut_.clear();
+  for (std::size_t v = 0; v < vertex_count; ++v) {
+    if (distances_[v] > tolerance) {
+      renumbered_[v] = kNone;
       continue;
     }
-    clipped_.clear();
-    for (std::size_t i = 0; i < count; ++i) {
-      const std::size_t next = i + 1 == count ? 0 : i + 1;
-      const Eigen::Vector3d& a = polygon[i];
-      const Eigen::Vector3d& b = polygon[next];
-      const double da = distance[i];
-      const double db = distance[next];
-      const bool a_inside = da <= tolerance;
-      const bool b_inside = db <= tolerance;
-      if (a_inside) {
-        clipped_.push_back(a);
-        if (da >= -tolerance) append_unless_duplicate(cut_points_, a, tolerance);
-      }
-      if (a_inside != b_inside) {
-        // One end is beyond the tolerance band and the other is not, so da ≠ db.
-        const Eigen::Vector3d crossing = a + (da / (da - db)) * (b - a);
-        clipped_.push_back(crossing);  // near-duplicates of a or b are removed below
-        append_unless_duplicate(cut_points_, crossing, tolerance);
-      }
-    }
-    // Drop consecutive duplicates created by near-vertex crossings (in place, no allocation).
-    std::size_t unique = 0;
-    for (std::size_t i = 0; i < clipped_.size(); ++i) {
-      if (unique == 0 || (clipped_[unique - 1] - clipped_[i]).cwiseAbs().maxCoeff() > tolerance)
-        clipped_[unique++] = clipped_[i];
-    }
-    while (unique > 1 && (clipped_[unique - 1] - clipped_[0]).cwiseAbs().maxCoeff() <= tolerance) --unique;
-    clipped_.resize(unique);
-    if (unique >= 3) {
-      if (kept != f) std::swap(faces_[kept], faces_[f]);
-      faces_[kept].polygon.swap(clipped_);  // the old polygon's storage becomes the next scratch
-      ++kept;
-    }
+    renumbered_[v] = static_cast<std::uint32_t>(next_vertices_.size());
+    if (distances_[v] >= -tolerance) cut_.push_back(renumbered_[v]);
+    next_vertices_.push_back(vertices_[v]);
   }
-  recycle_faces_from(kept);
 
-  if (cut_points_.size() >= 3) {
-    sort_counter_clockwise(cut_points_, unit_normal);
-    std::vector<Eigen::Vector3d> polygon = take_spare_polygon();
-    polygon.assign(cut_points_.begin(), cut_points_.end());
-    faces_.push_back(CellFace{unit_normal, unit_offset, std::move(polygon)});
+  next_faces_.clear();
+  next_loops_.clear();
+  crossings_.clear();
+  for (const CellFace& face : faces_) {
+    const std::uint32_t* loop = loops_.data() + face.first;
+    bool any_strictly_inside = false, any_beyond = false;
+    for (std::uint32_t i = 0; i < face.size; ++i) {  // | not ||: no branch per vertex
+      any_strictly_inside |= distances_[loop[i]] < -tolerance;
+      any_beyond |= distances_[loop[i]] > tolerance;
+    }
+    // A face with no vertex strictly inside keeps at most a sliver within the tolerance of the
+    // plane, which the new face covers.
+    if (!any_strictly_inside) continue;
+    CellFace kept{face.normal, face.offset, static_cast<std::uint32_t>(next_loops_.size()), 0};
+    for (std::uint32_t i = 0; i < face.size; ++i) {
+      const std::uint32_t a = loop[i], b = loop[i + 1 == face.size ? 0 : i + 1];
+      const double da = distances_[a], db = distances_[b];
+      if (da <= tolerance) next_loops_.push_back(renumbered_[a]);
+      // A crossing only between a vertex strictly inside and one strictly beyond: an end within
+      // the tolerance is the crossing itself.
+      if (any_beyond && ((da < -tolerance && db > tolerance) || (da > tolerance && db < -tolerance)))
+        next_loops_.push_back(crossing(a, b));
+    }
+    kept.size = static_cast<std::uint32_t>(next_loops_.size()) - kept.first;
+    if (kept.size >= 3)
+      next_faces_.push_back(kept);
+    else
+      next_loops_.resize(kept.first);
   }
+  add_cut_face(unit_normal, unit_offset);
+  // Vertices strictly inside keep a face (one with such a vertex keeps ≥ 3 corners), crossings
+  // belong to such faces, and the points on the plane to the new face when it has ≥ 3 of them.
+  if (cut_.size() < 3) drop_unreferenced_vertices();
+  vertices_.swap(next_vertices_);
+  faces_.swap(next_faces_);
+  loops_.swap(next_loops_);
   return true;
 }
 
 void ConvexCell::collect_vertices(std::vector<Eigen::Vector3d>& vertices, double tolerance) const {
   vertices.clear();
-  for (const CellFace& face : faces_) {
-    for (const Eigen::Vector3d& vertex : face.polygon) append_unless_duplicate(vertices, vertex, tolerance);
+  for (const Eigen::Vector3d& vertex : vertices_) {
+    const bool duplicate = std::any_of(vertices.begin(), vertices.end(), [&](const Eigen::Vector3d& existing) {
+      return (existing - vertex).cwiseAbs().maxCoeff() <= tolerance;
+    });
+    if (!duplicate) vertices.push_back(vertex);
   }
 }
 
 double ConvexCell::max_vertex_norm() const {
   double largest = 0.0;
-  for (const CellFace& face : faces_) {
-    for (const Eigen::Vector3d& vertex : face.polygon) largest = std::max(largest, vertex.norm());
-  }
+  for (const Eigen::Vector3d& vertex : vertices_) largest = std::max(largest, vertex.norm());
   return largest;
 }
 

@@ -1,26 +1,31 @@
-// include/vcm/voronoi/convex_cell.h — a convex polytope kept as planar faces, clipped by planes.
+// include/vcm/voronoi/convex_cell.h — a convex polytope kept as vertices and planar faces, clipped
+// by planes.
 //
 // In: a starting cube [−R, R]³ (coordinates centred at the site p, so p = 0), then half-spaces
-// {x : n·x ≤ h}. Out: the faces, each a plane (unit outward normal n, offset h = n·x on the face)
-// and its polygon, counter-clockwise seen from outside (right-handed about n).
-// This is the cell that voronoi_cell() certifies and cell_second_moment() integrates.
+// {x : n·x ≤ h}. Out: the distinct vertices, and the faces, each a plane (unit outward normal n,
+// offset h = n·x on the face) and its loop of vertex indices, counter-clockwise seen from outside
+// (right-handed about n). Faces share their vertices, so each vertex is computed and tested once
+// per plane. This is the cell that voronoi_cell() certifies and cell_second_moment() integrates.
 #pragma once
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <span>
 #include <vector>
 
 namespace vcm {
 
-/// One planar face of a ConvexCell.
+/// One planar face of a ConvexCell; its vertices are ConvexCell::loop(face).
 struct CellFace {
-  Eigen::Vector3d normal;                //!< unit, pointing out of the cell
-  double offset = 0.0;                   //!< h: normal·x = h on the face (h > 0: p is inside)
-  std::vector<Eigen::Vector3d> polygon;  //!< ≥ 3 vertices, counter-clockwise about normal
+  Eigen::Vector3d normal;   //!< unit, pointing out of the cell
+  double offset = 0.0;      //!< h: normal·x = h on the face (h > 0: p is inside)
+  std::uint32_t first = 0;  //!< where the loop starts in the cell's index list
+  std::uint32_t size = 0;   //!< ≥ 3 vertices
 };
 
-/// A convex polytope containing the origin, stored face by face. Copyable value type; clear()
-/// keeps the memory for reuse in a hot loop.
+/// A convex polytope containing the origin. Copyable value type; reset_to_cube() keeps the memory
+/// for reuse in a hot loop.
 class ConvexCell {
  public:
   /// Resets to the cube [−half_side, half_side]³.
@@ -36,22 +41,38 @@ class ConvexCell {
 
   [[nodiscard]] const std::vector<CellFace>& faces() const { return faces_; }
 
-  /// The distinct vertices (faces share them), appended to `vertices` after clearing it.
+  /// Every vertex of the cell, once; each belongs to at least one face.
+  [[nodiscard]] const std::vector<Eigen::Vector3d>& vertices() const { return vertices_; }
+
+  /// A face's vertex indices (into vertices()), counter-clockwise about its normal.
+  [[nodiscard]] std::span<const std::uint32_t> loop(const CellFace& face) const {
+    return {loops_.data() + face.first, face.size};
+  }
+
+  /// The distinct vertices, merged within `tolerance` (max norm), appended to `vertices` after
+  /// clearing it.
   void collect_vertices(std::vector<Eigen::Vector3d>& vertices, double tolerance) const;
 
   /// Largest |v| over the vertices: the radius of the smallest origin-centred ball holding the cell.
   [[nodiscard]] double max_vertex_norm() const;
 
  private:
-  std::vector<Eigen::Vector3d> take_spare_polygon();
-  void recycle_faces_from(std::size_t first);  // drops faces [first, end), keeping their storage
+  [[nodiscard]] bool coincides_with_a_face(const Eigen::Vector3d& unit_normal, double tolerance) const;
+  std::uint32_t crossing(std::uint32_t a, std::uint32_t b);  // new vertex on edge ab, shared by its two faces
+  void add_cut_face(const Eigen::Vector3d& unit_normal, double unit_offset);
+  void drop_unreferenced_vertices();
 
+  std::vector<Eigen::Vector3d> vertices_;
   std::vector<CellFace> faces_;
-  std::vector<std::vector<Eigen::Vector3d>> spare_polygons_;  // storage reused by later faces
-  std::vector<Eigen::Vector3d> cut_points_;   // scratch: points on the clipping plane
-  std::vector<Eigen::Vector3d> clipped_;      // scratch: one clipped polygon
-  std::vector<double> distances_;             // scratch: signed distance of every polygon vertex
-  std::vector<std::size_t> distance_begin_;   // scratch: face f's first entry in distances_
+  std::vector<std::uint32_t> loops_;  // the faces' loops, one after the other
+  // Scratch of clip(), kept to avoid allocations: the cell being built, then swapped in.
+  std::vector<double> distances_;          // signed distance of each vertex to the plane
+  std::vector<std::uint32_t> renumbered_;  // old vertex index → new one (kNone: cut off)
+  std::vector<Eigen::Vector3d> next_vertices_;
+  std::vector<CellFace> next_faces_;
+  std::vector<std::uint32_t> next_loops_;
+  std::vector<std::uint32_t> crossings_;  // triples: lower old index, higher old index, new index
+  std::vector<std::uint32_t> cut_;        // new indices of the vertices on the plane
 };
 
 }  // namespace vcm
