@@ -116,55 +116,72 @@ void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const E
 // u = √(h² + s²), u_a = √(h² + a²), and 3 − (c_a² + c_a c + c²) = 2σ_a² + σ² + c_a (c_a − c).
 // It costs 13% more per node, so faces that cut the ball (whose pieces near the circle are short
 // and contribute little) keep the direct form: on the icosahedron clouds the two agree to 1e-11.
-template <bool factored>
+// The nodes are Eigen arrays of a compile-time length, so each step runs on two nodes per SSE2
+// instruction (square roots and divisions included; a scalar loop over std::sqrt is not
+// vectorized, because of errno): integration at R = 0.2 on the 1M icosahedron cloud, 7.9 → 5.9 µs
+// per cell, one thread, side by side.
+template <bool factored, int node_count>
 void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
                        double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {
   const double length = t1 - t0;
   const double ca = k.cos_at_disc, sa = k.sin_at_disc, ua = k.disc_distance;
   const double a = k.disc_radius, a2 = a * a, inv_ua = 1.0 / ua;
   const double h2 = k.h * k.h;
-  double nn = 0.0, ne[3] = {0.0, 0.0, 0.0}, ee[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  for (std::size_t i = 0; i < rule.nodes.size(); ++i) {
-    const Eigen::Vector3d y = y0 + (t0 + rule.nodes[i] * length) * d;
-    const double s2 = y.squaredNorm();
-    const double s = std::sqrt(s2);
-    const double u = std::sqrt(h2 + s2);
-    const double inv_root_u = 1.0 / u;
-    const double c = k.h * inv_root_u;
-    const double sigma = s * inv_root_u;
-    double alpha_nn, alpha_ne, alpha_ee;
-    if constexpr (factored) {
-      const double beyond = std::max(0.0, s2 - a2) * inv_root_u * inv_ua;  // (s² − a²)/(u_a u)
-      const double sum_u = u + ua, sum_su = s * ua + a * u;
-      const double shared = beyond / (sum_u * sum_su);  // one division for both denominators
-      const double ca_minus_c = k.h * shared * sum_su;
-      const double sigma_minus_sa = h2 * shared * sum_u;
-      alpha_nn = k.sphere_scale * ca_minus_c * (ca * ca + ca * c + c * c) + k.inside_nn;
-      alpha_ne = k.sphere_scale * sigma_minus_sa * (sigma * sigma + sigma * sa + sa * sa) + k.inside_ne;
-      alpha_ee = k.sphere_scale * ca_minus_c * (2.0 * sa * sa + sigma * sigma + ca * ca_minus_c) + k.inside_ee;
-    } else {
-      const double c3 = c * c * c, ca3 = ca * ca * ca;
-      alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
-      alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa * sa * sa) + k.inside_ne;
-      alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
-    }
-    const double w = rule.weights[i] / s2;  // × length κ, once per panel
-    nn += w * alpha_nn;
-    const double w_ne = w * alpha_ne / s, w_ee = w * alpha_ee / s2;
-    for (int j = 0; j < 3; ++j) ne[j] += w_ne * y[j];
-    ee[0] += w_ee * y[0] * y[0];
-    ee[1] += w_ee * y[0] * y[1];
-    ee[2] += w_ee * y[0] * y[2];
-    ee[3] += w_ee * y[1] * y[1];
-    ee[4] += w_ee * y[1] * y[2];
-    ee[5] += w_ee * y[2] * y[2];
+  using Nodes = Eigen::Array<double, node_count, 1>;
+  const Nodes t = t0 + Eigen::Map<const Nodes>(rule.nodes.data()) * length;
+  const Nodes y[3] = {y0[0] + t * d[0], y0[1] + t * d[1], y0[2] + t * d[2]};
+  const Nodes s2 = y[0].square() + y[1].square() + y[2].square();
+  const Nodes s = s2.sqrt();
+  const Nodes u = (h2 + s2).sqrt();
+  const Nodes inv_root_u = u.inverse();
+  const Nodes inv_s2 = s2.inverse();
+  const Nodes c = k.h * inv_root_u;
+  const Nodes sigma = s * inv_root_u;
+  Nodes alpha_nn, alpha_ne, alpha_ee;
+  if constexpr (factored) {
+    const Nodes beyond = (s2 - a2).max(0.0) * inv_root_u * inv_ua;  // (s² − a²)/(u_a u)
+    const Nodes sum_u = u + ua, sum_su = s * ua + a * u;
+    const Nodes shared = beyond / (sum_u * sum_su);  // one division for both denominators
+    const Nodes ca_minus_c = k.h * shared * sum_su;
+    const Nodes sigma_minus_sa = h2 * shared * sum_u;
+    alpha_nn = k.sphere_scale * ca_minus_c * (ca * ca + ca * c + c * c) + k.inside_nn;
+    alpha_ne = k.sphere_scale * sigma_minus_sa * (sigma * sigma + sigma * sa + sa * sa) + k.inside_ne;
+    alpha_ee = k.sphere_scale * ca_minus_c * (2.0 * sa * sa + sigma * sigma + ca * ca_minus_c) + k.inside_ee;
+  } else {
+    const Nodes c3 = c * c * c;
+    const double ca3 = ca * ca * ca;
+    alpha_nn = k.sphere_scale * (ca3 - c3) + k.inside_nn;
+    alpha_ne = k.sphere_scale * (sigma * sigma * sigma - sa * sa * sa) + k.inside_ne;
+    alpha_ee = k.sphere_scale * (3.0 * (ca - c) + c3 - ca3) + k.inside_ee;
   }
+  const Nodes w = Eigen::Map<const Nodes>(rule.weights.data()) * inv_s2;  // × length κ, once per panel
+  const Nodes w_nn = w * alpha_nn;
+  const Nodes w_ne = w * alpha_ne * (s * inv_s2);  // / s
+  const Nodes w_ee = w * alpha_ee * inv_s2;
+  const double nn = w_nn.sum();
+  const Eigen::Vector3d ne((w_ne * y[0]).sum(), (w_ne * y[1]).sum(), (w_ne * y[2]).sum());
+  const Nodes ee_x = w_ee * y[0], ee_y = w_ee * y[1];
+  const double ee[6] = {(ee_x * y[0]).sum(), (ee_x * y[1]).sum(), (ee_x * y[2]).sum(),
+                        (ee_y * y[1]).sum(), (ee_y * y[2]).sum(), (w_ee * y[2] * y[2]).sum()};
   const double scale = length * kappa;
   sums.nn += scale * nn;
-  sums.ne += scale * Eigen::Vector3d(ne[0], ne[1], ne[2]);
+  sums.ne += scale * ne;
   Eigen::Matrix3d ee_full;
   ee_full << ee[0], ee[1], ee[2], ee[1], ee[3], ee[4], ee[2], ee[4], ee[5];
   sums.ee += scale * ee_full;
+}
+
+template <bool factored>
+void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
+                       double kappa, double t0, double t1, int node_count, FaceSums& sums) {
+  const GaussRule& rule = gauss_rule(node_count);
+  switch (node_count) {
+    case 2: return add_outside_panel<factored, 2>(k, y0, d, kappa, t0, t1, rule, sums);
+    case 3: return add_outside_panel<factored, 3>(k, y0, d, kappa, t0, t1, rule, sums);
+    case 4: return add_outside_panel<factored, 4>(k, y0, d, kappa, t0, t1, rule, sums);
+    case 6: return add_outside_panel<factored, 6>(k, y0, d, kappa, t0, t1, rule, sums);
+    default: return add_outside_panel<factored, 8>(k, y0, d, kappa, t0, t1, rule, sums);
+  }
 }
 
 // Gauss–Legendre nodes for a panel of length `length` whose nearest complex singularity is at
@@ -192,11 +209,11 @@ void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const 
       const double step = s_start / d_norm;
       const double end = (to - start) * direction <= 1.5 * step ? to : start + direction * step;
       const double length = std::abs(end - start) * d_norm;
-      const GaussRule& rule = gauss_rule(nodes_for(length, s_start));
+      const int node_count = nodes_for(length, s_start);
       if (k.disc_radius > 0.0)
-        add_outside_panel<false>(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
+        add_outside_panel<false>(k, y0, d, kappa, std::min(start, end), std::max(start, end), node_count, sums);
       else
-        add_outside_panel<true>(k, y0, d, kappa, std::min(start, end), std::max(start, end), rule, sums);
+        add_outside_panel<true>(k, y0, d, kappa, std::min(start, end), std::max(start, end), node_count, sums);
       start = end;
     }
   };
