@@ -1,0 +1,43 @@
+// apps/vcm/huge_pages.cpp — large arrays of the `vcm` program on transparent huge pages.
+//
+// A 1M-point run allocates and frees arrays of tens of MB at every stage (matrices, neighbour
+// lists, trees): glibc maps each of them fresh from the kernel, which then faults them in 4 KiB at
+// a time, about 440,000 faults and 3 s of system time per run. Asking for transparent huge pages
+// on those arrays (madvise MADV_HUGEPAGE, honoured where /sys/kernel/mm/transparent_hugepage/enabled
+// is "madvise" or "always", the Debian default being "madvise") faults them in 2 MiB at a time and
+// cuts TLB misses: `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, 19.3 s → 17.3 s
+// (medians of 3, alternating runs; as glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does).
+// Only this program replaces the global operator new: the library leaves allocation to its host.
+// Memory still comes from malloc and goes back with free; only the advice is added.
+#include <sys/mman.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+constexpr std::size_t kAdviseFrom = std::size_t{4} << 20;  // smaller blocks come from the heap anyway
+
+void* allocate(std::size_t size) {
+  void* block = std::malloc(size == 0 ? 1 : size);
+  if (block == nullptr) throw std::bad_alloc();
+  if (size >= kAdviseFrom) {
+    // The whole huge pages inside the block; advice is best effort (an error changes nothing).
+    const auto start = reinterpret_cast<std::uintptr_t>(block);
+    const std::uintptr_t first = (start + kHugePage - 1) & ~(kHugePage - 1);
+    const std::uintptr_t last = (start + size) & ~(kHugePage - 1);
+    if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+  }
+  return block;
+}
+
+}  // namespace
+
+void* operator new(std::size_t size) { return allocate(size); }
+void* operator new[](std::size_t size) { return allocate(size); }
+void operator delete(void* block) noexcept { std::free(block); }
+void operator delete[](void* block) noexcept { std::free(block); }
+void operator delete(void* block, std::size_t) noexcept { std::free(block); }
+void operator delete[](void* block, std::size_t) noexcept { std::free(block); }
