@@ -5,8 +5,10 @@
 // a time, about 440,000 faults and 3 s of system time per run. Asking for transparent huge pages
 // on those arrays (madvise MADV_HUGEPAGE, honoured where /sys/kernel/mm/transparent_hugepage/enabled
 // is "madvise" or "always", the Debian default being "madvise") faults them in 2 MiB at a time and
-// cuts TLB misses: `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, 19.3 s → 17.3 s
-// (medians of 3, alternating runs; as glibc's own GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does).
+// cuts TLB misses. `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, three alternating
+// runs: page faults 440k → 246k, system time 3.5 → 2.6 s, wall 20.6/22.3/18.6 s → 19.9/19.9/17.5 s.
+// (glibc's GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does the same for every malloc, Eigen's arrays
+// included: 131k faults, 19.3 → 17.3 s; it can only be set before the process starts.)
 // Only this program replaces the global operator new: the library leaves allocation to its host.
 // Memory still comes from malloc and goes back with free; only the advice is added.
 #include <sys/mman.h>
