@@ -40,7 +40,9 @@ inline std::vector<std::uint32_t> spatial_order(const Points& points) {
     }
     keyed[i] = {code, i};
   }
-  std::sort(keyed.begin(), keyed.end());
+  // Rows the caller already sorted (the CLI sorts once; the stages it calls sort again) cost one
+  // pass instead of a sort.
+  if (!std::is_sorted(keyed.begin(), keyed.end())) std::sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(count);
   for (std::uint32_t k = 0; k < count; ++k) order[k] = keyed[k].second;
   return order;
