@@ -33,16 +33,18 @@ void check_angle(double external_angle) {
 // about their centroid). Near a corner the VCM normal is that of the edge, and the third face,
 // seen edge-on in that tangent plane, would leave a false empty half-plane; the fitted plane
 // faces all of them.
-Eigen::Vector3d fitted_normal(const Points& points, const std::vector<Neighbor>& neighbors, const Eigen::Vector3d& fallback) {
-  if (neighbors.size() < 3) return fallback;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const Neighbor& neighbor : neighbors) centroid += points.row(neighbor.index).transpose();
-  centroid /= static_cast<double>(neighbors.size());
-  Covariance spread = Covariance::Zero();
-  for (const Neighbor& neighbor : neighbors) {
-    const Eigen::Vector3d offset = points.row(neighbor.index).transpose() - centroid;
-    spread += offset * offset.transpose();
+Eigen::Vector3d fitted_normal(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vector3d& fallback) {
+  if (offsets.size() < 3) return fallback;
+  // One pass over the offsets q − p (small numbers, so Σ o oᵀ − n ō ōᵀ loses nothing that matters
+  // to a normal): the covariance about the centroid without a second pass.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Covariance scatter = Covariance::Zero();
+  for (const Eigen::Vector3d& offset : offsets) {
+    sum += offset;
+    scatter.selfadjointView<Eigen::Lower>().rankUpdate(offset);
   }
+  const Covariance spread = scatter.selfadjointView<Eigen::Lower>().toDenseMatrix() -
+                            sum * sum.transpose() / static_cast<double>(offsets.size());
   return Eigen::SelfAdjointEigenSolver<Covariance>(spread).eigenvectors().col(0);
 }
 
@@ -131,16 +133,15 @@ double empty_angle_bound(const std::array<bool, kAngleBins>& occupied) {
 
 // Whether the directions to p's neighbours, projected on the plane orthogonal to `normal`, leave
 // an empty angle of at least `gap` around p (always when fewer than 3 directions are left).
-bool has_empty_angle(const Points& points, Eigen::Index p, const Eigen::Vector3d& normal,
-                     const std::vector<Neighbor>& neighbors, double gap, std::vector<Eigen::Vector2d>& directions) {
+bool has_empty_angle(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vector3d& normal, double gap,
+                     std::vector<Eigen::Vector2d>& directions) {
   const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
   directions.clear();
   std::array<bool, kAngleBins> occupied{};
-  for (const Neighbor& neighbor : neighbors) {
-    if (neighbor.index == p) continue;
-    const Eigen::Vector3d offset = (points.row(neighbor.index) - points.row(p)).transpose();
+  for (const Eigen::Vector3d& offset : offsets) {
     const double a = offset.dot(u), b = offset.dot(v);
-    if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;  // duplicate or on the normal
+    // p itself, a duplicate, or a sample on the normal.
+    if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;
     directions.emplace_back(a, b);
     occupied[std::min(kAngleBins - 1, static_cast<int>(full_turn_pseudo_angle(a, b) * (kAngleBins / 4)))] = true;
   }
@@ -226,11 +227,15 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> neighbors;
     thread_local std::vector<Eigen::Vector2d> directions;
+    thread_local std::vector<Eigen::Vector3d> offsets;  // q − p for the neighbours q (p included)
     thread_local double reach_guess = 0.0;
     const auto i = static_cast<Eigen::Index>(order[k]);
     nearest_within(tree, points.row(i).transpose(), kBorderNeighbors, convolution_radius, reach_guess, neighbors);
-    const Eigen::Vector3d normal = fitted_normal(points, neighbors, analysis.normals.row(i).transpose());
-    result.border_samples[i] = has_empty_angle(points, i, normal, neighbors, options.border_gap, directions) ? 1 : 0;
+    offsets.clear();
+    const Eigen::Vector3d p = points.row(i).transpose();
+    for (const Neighbor& neighbor : neighbors) offsets.push_back(points.row(neighbor.index).transpose() - p);
+    const Eigen::Vector3d normal = fitted_normal(offsets, analysis.normals.row(i).transpose());
+    result.border_samples[i] = has_empty_angle(offsets, normal, options.border_gap, directions) ? 1 : 0;
   });
   bool any_border = false;
   {
