@@ -4,8 +4,8 @@
 // lists, trees): glibc maps each of them fresh from the kernel, which then faults them in 4 KiB at
 // a time, about 440,000 faults and 3 s of system time per run. Asking for transparent huge pages
 // on those arrays (madvise MADV_HUGEPAGE, honoured where /sys/kernel/mm/transparent_hugepage/enabled
-// is "madvise", as on the development machine, or "always"; "never" ignores it) faults them in 2 MiB at a time and
-// cuts TLB misses. `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, three alternating
+// is "madvise", as on the development machine, or "always"; "never" ignores it) faults them in
+// 2 MiB at a time and cuts TLB misses. `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, three alternating
 // runs: page faults 440k → 246k, system time 3.5 → 2.6 s, wall 20.6/22.3/18.6 s → 19.9/19.9/17.5 s.
 // (glibc's GLIBC_TUNABLES=glibc.malloc.hugetlb=1 does the same for every malloc, Eigen's arrays
 // included: 131k faults, 19.3 → 17.3 s; it can only be set before the process starts.)
