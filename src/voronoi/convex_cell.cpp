@@ -92,22 +92,15 @@ void ConvexCell::add_cut_face(const Eigen::Vector3d& unit_normal, double unit_of
   const Eigen::Vector3d axis_u = (next_vertices_[cut_.front()] - centroid).normalized();
   const Eigen::Vector3d axis_v = unit_normal.cross(axis_u);
   // A face has a handful of points: insertion sort on (angle, index) pairs.
-  std::pair<double, std::uint32_t> by_angle[64];
-  std::vector<std::pair<double, std::uint32_t>> many;  // more than 64 points: only degenerate inputs
-  std::pair<double, std::uint32_t>* sorted = by_angle;
-  if (cut_.size() > 64) {
-    many.resize(cut_.size());
-    sorted = many.data();
-  }
-  for (std::size_t k = 0; k < cut_.size(); ++k) {
-    const Eigen::Vector3d offset = next_vertices_[cut_[k]] - centroid;
-    const std::pair<double, std::uint32_t> entry{detail::pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), cut_[k]};
-    std::size_t j = k;
-    for (; j > 0 && sorted[j - 1].first > entry.first; --j) sorted[j] = sorted[j - 1];
-    sorted[j] = entry;
+  by_angle_.clear();
+  for (const std::uint32_t index : cut_) {
+    const Eigen::Vector3d offset = next_vertices_[index] - centroid;
+    by_angle_.emplace_back(detail::pseudo_angle(offset.dot(axis_v), offset.dot(axis_u)), index);
+    for (std::size_t j = by_angle_.size() - 1; j > 0 && by_angle_[j - 1].first > by_angle_[j].first; --j)
+      std::swap(by_angle_[j - 1], by_angle_[j]);
   }
   const auto first = static_cast<std::uint32_t>(next_loops_.size());
-  for (std::size_t k = 0; k < cut_.size(); ++k) next_loops_.push_back(sorted[k].second);
+  for (const auto& [angle, index] : by_angle_) next_loops_.push_back(index);
   next_faces_.push_back(CellFace{unit_normal, unit_offset, first, static_cast<std::uint32_t>(cut_.size())});
 }
 
@@ -160,11 +153,8 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
   crossings_.clear();
   for (const CellFace& face : faces_) {
     const std::uint32_t* loop = loops_.data() + face.first;
-    bool any_strictly_inside = false, any_beyond = false;
-    for (std::uint32_t i = 0; i < face.size; ++i) {  // | not ||: no branch per vertex
-      any_strictly_inside |= distances_[loop[i]] < -tolerance;
-      any_beyond |= distances_[loop[i]] > tolerance;
-    }
+    bool any_strictly_inside = false;
+    for (std::uint32_t i = 0; i < face.size; ++i) any_strictly_inside |= distances_[loop[i]] < -tolerance;
     // A face with no vertex strictly inside keeps at most a sliver within the tolerance of the
     // plane, which the new face covers.
     if (!any_strictly_inside) continue;
@@ -175,7 +165,7 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
       if (da <= tolerance) next_loops_.push_back(renumbered_[a]);
       // A crossing only between a vertex strictly inside and one strictly beyond: an end within
       // the tolerance is the crossing itself.
-      if (any_beyond && ((da < -tolerance && db > tolerance) || (da > tolerance && db < -tolerance)))
+      if ((da < -tolerance && db > tolerance) || (da > tolerance && db < -tolerance))
         next_loops_.push_back(crossing(a, b));
     }
     kept.size = static_cast<std::uint32_t>(next_loops_.size()) - kept.first;

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace vcm {
@@ -73,6 +74,7 @@ class ConvexCell {
   std::vector<std::uint32_t> next_loops_;
   std::vector<std::uint32_t> crossings_;  // triples: lower old index, higher old index, new index
   std::vector<std::uint32_t> cut_;        // new indices of the vertices on the plane
+  std::vector<std::pair<double, std::uint32_t>> by_angle_;  // cut_ by angle about the new face's centroid
 };
 
 }  // namespace vcm
