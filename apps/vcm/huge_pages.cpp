@@ -20,11 +20,16 @@
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-constexpr std::size_t kAdviseFrom = std::size_t{4} << 20;  // smaller blocks come from the heap anyway
+// Smaller blocks span at most one whole huge page, and malloc mostly reuses them from its heap.
+constexpr std::size_t kAdviseFrom = std::size_t{4} << 20;
 
 void* allocate(std::size_t size) {
-  void* block = std::malloc(size == 0 ? 1 : size);
-  if (block == nullptr) throw std::bad_alloc();
+  void* block = nullptr;
+  while ((block = std::malloc(size == 0 ? 1 : size)) == nullptr) {
+    const std::new_handler handler = std::get_new_handler();  // as the standard operator new does
+    if (handler == nullptr) throw std::bad_alloc();
+    handler();
+  }
   if (size >= kAdviseFrom) {
     // The whole huge pages inside the block; advice is best effort (an error changes nothing).
     const auto start = reinterpret_cast<std::uintptr_t>(block);
