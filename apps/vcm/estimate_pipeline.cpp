@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <cassert>
 #include <chrono>
 #include <algorithm>
 #include <cmath>
@@ -80,31 +81,41 @@ void fill_table(const EstimateSettings& settings, const Points& points, const st
   const Features& flags = output.features;
   Eigen::MatrixXd& table = output.table;
   table.resize(points.rows(), static_cast<Eigen::Index>(output.columns.size()));
-  // Row by row, in parallel: row i reads entry rank[i] of every stage's result, whose fields lie
-  // side by side in its row-major arrays (1M points: 0.8 s column by column on one thread).
-  const auto fill_row = [&](Eigen::Index i) {
-    const Eigen::Index j = rank[static_cast<std::size_t>(i)];
-    table.row(i).head(3) = points.row(i);
-    table.row(i).segment(3, 3) = analysis.normals.row(j);
-    table.row(i).segment(6, 3) = analysis.eigenvalues.row(j);
-    table(i, 9) = analysis.edge_scores[j];
-    table(i, 10) = curvatures.k1[j];
-    table(i, 11) = curvatures.k2[j];
-    table.row(i).segment(12, 3) = curvatures.d1.row(j);
-    table.row(i).segment(15, 3) = curvatures.d2.row(j);
-    table(i, 18) = curvatures.mean_abs_curvature[j];
-    table(i, 19) = flags.edge[i];
-    table.row(i).segment(20, 3) = flags.edge_directions.row(i);
-    table(i, 23) = flags.corner[i];
-    table(i, 24) = flags.boundary[i];
-    if (settings.raw_vcm) {
-      const Covariance& v = vcm[static_cast<std::size_t>(j)];
-      table.row(i).segment(raw_column, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
-    }
+  // One source at a time, each in parallel: a gather through rank reads one array at random
+  // (≤ 24 MB, mostly in cache) rather than ten at once (1M points: 0.40 s → 0.17 s). The sources
+  // come in the order of the column names above; `spatial` ones are read through rank.
+  Eigen::Index next_column = 0;
+  const auto fill = [&](const auto& source, bool spatial) {
+    const Eigen::Index first = next_column, width = source.cols();
+    next_column += width;
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16384), [&](const tbb::blocked_range<Eigen::Index>& rows) {
+      for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) {
+        const Eigen::Index j = spatial ? rank[static_cast<std::size_t>(i)] : i;
+        table.row(i).segment(first, width) = source.row(j).template cast<double>();
+      }
+    });
   };
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 4096), [&](const tbb::blocked_range<Eigen::Index>& rows) {
-    for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) fill_row(i);
-  });
+  fill(points, false);
+  fill(analysis.normals, true);
+  fill(analysis.eigenvalues, true);
+  fill(analysis.edge_scores, true);
+  fill(curvatures.k1, true);
+  fill(curvatures.k2, true);
+  fill(curvatures.d1, true);
+  fill(curvatures.d2, true);
+  fill(curvatures.mean_abs_curvature, true);
+  fill(flags.edge, false);
+  fill(flags.edge_directions, false);
+  fill(flags.corner, false);
+  fill(flags.boundary, false);
+  assert(next_column == raw_column);
+  if (settings.raw_vcm)
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16384), [&](const tbb::blocked_range<Eigen::Index>& rows) {
+      for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) {
+        const Covariance& v = vcm[rank[static_cast<std::size_t>(i)]];
+        table.row(i).segment(raw_column, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
+      }
+    });
 }
 
 }  // namespace

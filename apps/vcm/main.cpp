@@ -3,6 +3,7 @@
 // written · 4 internal error; one line on stderr says what and where).
 #include "estimate_command.h"
 #include "evaluate_command.h"
+#include "huge_pages.h"
 #include "sample_command.h"
 #include "segment_command.h"
 #include "vcm/errors.h"
@@ -14,6 +15,7 @@
 #include <stdexcept>
 
 int main(int argc, char** argv) {
+  vcm::cli::run_with_huge_pages(argv);  // first: a re-execution starts the process over
   CLI::App app{"vcm: normals, curvature and sharp features of point clouds with the Voronoi covariance measure"};
   app.require_subcommand(1);
   const auto run_estimate = vcm::cli::add_estimate_command(app);
