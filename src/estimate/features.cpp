@@ -37,14 +37,22 @@ Eigen::Vector3d fitted_normal(const std::vector<Eigen::Vector3d>& offsets, const
   if (offsets.size() < 3) return fallback;
   // One pass over the offsets q − p (small numbers, so Σ o oᵀ − n ō ōᵀ loses nothing that matters
   // to a normal): the covariance about the centroid without a second pass.
+  // The six products written out: Eigen's rankUpdate is an out-of-line call per offset (a tenth
+  // of the border test's time at 1M points); the sums are the same, term by term.
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Covariance scatter = Covariance::Zero();
-  for (const Eigen::Vector3d& offset : offsets) {
-    sum += offset;
-    scatter.selfadjointView<Eigen::Lower>().rankUpdate(offset);
+  double xx = 0.0, xy = 0.0, xz = 0.0, yy = 0.0, yz = 0.0, zz = 0.0;
+  for (const Eigen::Vector3d& o : offsets) {
+    sum += o;
+    xx += o[0] * o[0];
+    xy += o[1] * o[0];
+    xz += o[2] * o[0];
+    yy += o[1] * o[1];
+    yz += o[2] * o[1];
+    zz += o[2] * o[2];
   }
-  const Covariance spread = scatter.selfadjointView<Eigen::Lower>().toDenseMatrix() -
-                            sum * sum.transpose() / static_cast<double>(offsets.size());
+  Covariance scatter;
+  scatter << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  const Covariance spread = scatter - sum * sum.transpose() / static_cast<double>(offsets.size());
   return Eigen::SelfAdjointEigenSolver<Covariance>(spread).eigenvectors().col(0);
 }
 
