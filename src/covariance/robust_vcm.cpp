@@ -139,7 +139,8 @@ CovarianceList compute_robust_vcm(const Points& points, double offset_radius, co
                                 std::to_string(options.grid_spacing));
   detail::check_threads(options.threads);
 
-  const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = detail::delaunay_threads(options.threads)});
+  const DelaunayNeighbors neighbors = delaunay_neighbors(
+      points, {.threads = detail::delaunay_threads(options.threads), .offset_radius = offset_radius});
   const KdTree tree(points);
   const Lattice lattice{.origin = points.colwise().minCoeff().transpose(), .spacing = spacing};
 

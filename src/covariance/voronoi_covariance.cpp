@@ -26,7 +26,8 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   CovarianceList result(static_cast<std::size_t>(points.rows()));
   const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   if (options.cell_method == CellMethod::Delaunay) {
-    const DelaunayNeighbors neighbors = delaunay_neighbors(points, {.threads = detail::delaunay_threads(options.threads)});
+    const DelaunayNeighbors neighbors = delaunay_neighbors(
+        points, {.threads = detail::delaunay_threads(options.threads), .offset_radius = offset_radius});
     detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
       thread_local ConvexCell cell;
       const std::size_t i = order[k];

@@ -2,7 +2,8 @@
 //
 // Steps: (1) group bit-identical rows by a lexicographic sort; (2) triangulate the representatives,
 // centred and perturbed by 1e-9 of their nearest-neighbour distance (see the header), with CGAL
-// (parallel insertion with a spatial lock grid when more than one thread runs);
+// (parallel insertion with a spatial lock grid when more than one thread runs), inside a frame of
+// 8 far corners when an offset radius is given (the header's "Frame"; corners have negative info);
 // (3) count every vertex's neighbours from the cells (Euler), then walk the stars in parallel and
 // write each list straight to its row; (4) copy the lists of duplicated sites to their copies.
 #include "vcm/voronoi/delaunay_neighbors.h"
@@ -25,6 +26,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -194,6 +196,28 @@ std::unique_ptr<Delaunay::Lock_data_structure> make_lock_grid(const std::vector<
 }
 #endif
 
+// The frame (header, "Frame"): the corners of [−L, L]³, L = 2E + 2R, E the sites' largest
+// |coordinate| (they are centred), or none when R is 0, the sites span nothing, or R > 1000 E.
+constexpr double kLargestFrameRatio = 1000.0;
+
+std::vector<Kernel::Point_3> frame_corners(const std::vector<std::pair<Kernel::Point_3, Eigen::Index>>& sites,
+                                           double offset_radius) {
+  double extent = 0.0;
+  for (const auto& site : sites)
+    for (int axis = 0; axis < 3; ++axis) extent = std::max(extent, std::abs(site.first[axis]));
+  if (!(offset_radius > 0.0) || !(extent > 0.0) || offset_radius > kLargestFrameRatio * extent) return {};
+  const double half_side = 2.0 * extent + 2.0 * offset_radius;
+  std::vector<Kernel::Point_3> corners;
+  for (int k = 0; k < 8; ++k)
+    corners.emplace_back(k & 1 ? half_side : -half_side, k & 2 ? half_side : -half_side, k & 4 ? half_side : -half_side);
+  return corners;
+}
+
+// A vertex that stands for a point of the cloud: finite, and not a corner of the frame.
+bool is_site(const Delaunay& triangulation, VertexHandle v) {
+  return !triangulation.is_infinite(v) && v->info() >= 0;
+}
+
 // A set of addresses, open addressing, cleared in O(1) by bumping a stamp (per-thread scratch of
 // the star walk, which fills and empties it once per vertex).
 class AddressSet {
@@ -274,7 +298,7 @@ void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& s
     for (int j = 0; j < 4; ++j) {
       if (j == v_in_cell) continue;
       const VertexHandle x = cell->vertex(j);
-      if (scratch.vertices_seen.insert(&*x) && !triangulation.is_infinite(x)) neighbors.push_back(x->info());
+      if (scratch.vertices_seen.insert(&*x) && is_site(triangulation, x)) neighbors.push_back(x->info());
       // The face opposite x contains v: its other cell is incident to v too.
       const CellHandle next = cell->neighbor(j);
       if (scratch.cells_seen.insert(&*next)) {
@@ -294,35 +318,44 @@ void finite_star_low_dimension(const Delaunay& triangulation, VertexHandle v,
   adjacent.clear();
   triangulation.adjacent_vertices_threadsafe(v, std::back_inserter(adjacent));
   for (const VertexHandle w : adjacent)
-    if (!triangulation.is_infinite(w)) neighbors.push_back(w->info());
+    if (is_site(triangulation, w)) neighbors.push_back(w->info());
 }
 
-// Step 3a: the number of finite neighbours of every vertex, from one pass over the cells. The
+// Step 3a: the number of site neighbours of every vertex, from one pass over the cells. The
 // link of a vertex in a triangulation of dimension d (infinite cells included) is a (d−1)-sphere
 // triangulated by its c incident cells: d = 1 and d = 2 give c link vertices; d = 3 gives, by
 // Euler's formula V − E + F = 2 with F = c and 2E = 3F, V = 2 + c/2. A vertex of an infinite cell
-// has the infinite vertex among those and one finite neighbour fewer. Indexed by row.
-std::vector<std::uint32_t> finite_degrees(const Delaunay& triangulation, std::size_t row_count) {
+// has the infinite vertex among those, and each frame corner of its cells is one more link vertex
+// that is not a site (a bit per corner, so each counts once). Indexed by row.
+std::vector<std::uint32_t> site_degrees(const Delaunay& triangulation, std::size_t row_count) {
   std::vector<std::uint32_t> incident(row_count, 0);
-  std::vector<std::uint8_t> on_hull(row_count, 0);
+  std::vector<std::uint8_t> on_hull(row_count, 0), corners_seen(row_count, 0);
   const int dimension = triangulation.dimension();
   if (dimension < 1) return incident;
   const Tds& tds = triangulation.tds();
   for (auto cell = tds.raw_cells_begin(); cell != tds.raw_cells_end(); ++cell) {
     bool infinite = false;
-    for (int j = 0; j <= dimension; ++j) infinite = infinite || triangulation.is_infinite(cell->vertex(j));
+    std::uint8_t corners = 0;
     for (int j = 0; j <= dimension; ++j) {
       const VertexHandle v = cell->vertex(j);
-      if (triangulation.is_infinite(v)) continue;
+      if (triangulation.is_infinite(v))
+        infinite = true;
+      else if (v->info() < 0)
+        corners |= static_cast<std::uint8_t>(1u << (-1 - v->info()));
+    }
+    for (int j = 0; j <= dimension; ++j) {
+      const VertexHandle v = cell->vertex(j);
+      if (!is_site(triangulation, v)) continue;
       const auto row = static_cast<std::size_t>(v->info());
       ++incident[row];
       on_hull[row] |= static_cast<std::uint8_t>(infinite);
+      corners_seen[row] |= corners;
     }
   }
   for (std::size_t row = 0; row < row_count; ++row) {
     if (incident[row] == 0) continue;  // not a vertex (a copy) or dimension 0
     const std::uint32_t link_size = dimension == 3 ? 2 + incident[row] / 2 : incident[row];
-    incident[row] = link_size - on_hull[row];
+    incident[row] = link_size - on_hull[row] - static_cast<std::uint32_t>(std::popcount(corners_seen[row]));
   }
   return incident;
 }
@@ -332,6 +365,8 @@ std::vector<std::uint32_t> finite_degrees(const Delaunay& triangulation, std::si
 DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options) {
   detail::validate_points(points, 0);
   detail::check_threads(options.threads);
+  if (!(options.offset_radius >= 0.0 && std::isfinite(options.offset_radius)))
+    throw std::invalid_argument("offset_radius must be >= 0 and finite, got " + std::to_string(options.offset_radius));
   const int concurrency = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
   const std::size_t row_count = static_cast<std::size_t>(points.rows());
 
@@ -351,26 +386,36 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
 #else
     Delaunay triangulation;
 #endif
+    // The frame first, so that every site is inserted inside the hull.
+    const std::vector<Kernel::Point_3> corners = frame_corners(input, options.offset_radius);
+    VertexHandle corner_hint;
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      corner_hint = triangulation.insert(corners[k], corner_hint);
+      corner_hint->info() = -1 - static_cast<Eigen::Index>(k);
+    }
     triangulation.insert(input.begin(), input.end());
-    if (triangulation.number_of_vertices() != site_count) {
+    std::size_t frame_size = corners.size();
+    if (triangulation.number_of_vertices() != site_count + frame_size) {
       // Centring rounded distinct sites onto one point (sites far closer than the rounding of the
       // subtraction, e.g. 1e-20 apart near 0 in a box reaching 2e6): triangulate the exact
-      // coordinates instead, sequentially, as before the perturbation (slower, same lists).
+      // coordinates instead, sequentially, as before the perturbation (slower, same lists), and
+      // without the frame (a superset of the lists with it).
       input.clear();
       for (const Eigen::Index row : sites.representatives)
         input.emplace_back(Kernel::Point_3(points(row, 0), points(row, 1), points(row, 2)), row);
       Delaunay exact;
       exact.insert(input.begin(), input.end());
       triangulation.swap(exact);
+      frame_size = 0;
     }
     input = {};
     sites.representatives = {};
-    if (triangulation.number_of_vertices() != site_count)
+    if (triangulation.number_of_vertices() != site_count + frame_size)
       throw std::logic_error("delaunay_neighbors: CGAL kept " + std::to_string(triangulation.number_of_vertices()) +
                              " of " + std::to_string(site_count) + " distinct sites");
 
     // (3a) Degrees give the offsets, so lists go straight to their rows.
-    const std::vector<std::uint32_t> degree = finite_degrees(triangulation, row_count);
+    const std::vector<std::uint32_t> degree = site_degrees(triangulation, row_count);
     result.offsets.resize(row_count + 1);
     result.offsets[0] = 0;
     for (std::size_t i = 0; i < row_count; ++i)
@@ -381,7 +426,7 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     std::vector<VertexHandle> vertices;
     vertices.reserve(site_count);
     for (auto it = triangulation.finite_vertices_begin(); it != triangulation.finite_vertices_end(); ++it)
-      vertices.push_back(it);
+      if (it->info() >= 0) vertices.push_back(it);  // not the frame's corners
     const bool full_dimension = triangulation.dimension() == 3;
     tbb::enumerable_thread_specific<StarScratch> star_scratch;
     tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent_scratch;

@@ -3,6 +3,8 @@
 #include "vcm/voronoi/delaunay_neighbors.h"
 
 #include "support/shapes.h"
+#include "vcm/covariance/cell_second_moment.h"
+#include "voronoi/clip_by_neighbors.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
@@ -14,6 +16,7 @@
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -343,6 +346,43 @@ TEST(DelaunayNeighbors, ThreadCountsAgree) {
   }
 }
 
+// The frame (options.offset_radius = R) may drop Delaunay edges, but only those whose bisector
+// cannot bound the cell within the cube [−R, R]³: the lists are subsets of the frameless ones and
+// clip the cube to the same cell, whose moments (eq. 2.1) then agree to rounding. On a cube's
+// surface every sample is on the hull and the frame drops the hull's long edges.
+TEST(DelaunayNeighbors, FrameKeepsEveryCellWithinTheCube) {
+  struct Cloud {
+    const char* name;
+    Points points;
+  };
+  const Cloud clouds[] = {{"cube surface", testing::cube_surface_points(3000, 1.0, 5)},
+                          {"sphere", testing::sphere_points(3000, 1.0, 6)},
+                          {"cube volume", testing::cube_volume_points(2000, 1.0, 7)}};
+  for (const Cloud& cloud : clouds) {
+    const Points& points = cloud.points;
+    const DelaunayNeighbors plain = delaunay_neighbors(points);
+    for (const double offset_radius : {0.02, 0.2, 20.0}) {
+      SCOPED_TRACE(::testing::Message() << cloud.name << ", R = " << offset_radius);
+      const DelaunayNeighbors framed = delaunay_neighbors(points, {.offset_radius = offset_radius});
+      checked_edges(points, framed);
+      ASSERT_EQ(framed.site_of, plain.site_of);
+      if (std::string(cloud.name) == "cube surface") EXPECT_LT(framed.indices.size(), plain.indices.size());
+      ConvexCell with_frame, without_frame;
+      double largest_difference = 0.0;
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        const std::vector<Eigen::Index> kept = neighbors_of(framed, i), all = neighbors_of(plain, i);
+        ASSERT_TRUE(std::includes(all.begin(), all.end(), kept.begin(), kept.end())) << "row " << i;
+        detail::clip_by_neighbors(points, i, kept.data(), kept.data() + kept.size(), offset_radius, with_frame);
+        detail::clip_by_neighbors(points, i, all.data(), all.data() + all.size(), offset_radius, without_frame);
+        const Covariance expected = cell_second_moment(without_frame, offset_radius);
+        largest_difference = std::max(
+            largest_difference, (cell_second_moment(with_frame, offset_radius) - expected).norm() / expected.norm());
+      }
+      EXPECT_LT(largest_difference, 1e-12);
+    }
+  }
+}
+
 TEST(DelaunayNeighbors, TinyCloudsAreHandled) {
   const DelaunayNeighbors empty = delaunay_neighbors(Points(0, 3));
   EXPECT_TRUE(empty.site_of.empty());
@@ -379,6 +419,8 @@ TEST(DelaunayNeighbors, TinyCloudsAreHandled) {
 TEST(DelaunayNeighbors, RejectsBadInput) {
   Points points = testing::cube_volume_points(8, 1.0, 1);
   EXPECT_THROW((void)delaunay_neighbors(points, {.threads = -1}), std::invalid_argument);
+  EXPECT_THROW((void)delaunay_neighbors(points, {.offset_radius = -1.0}), std::invalid_argument);
+  EXPECT_THROW((void)delaunay_neighbors(points, {.offset_radius = INFINITY}), std::invalid_argument);
   points(3, 1) = std::nan("");
   EXPECT_THROW((void)delaunay_neighbors(points), std::invalid_argument);
   points(3, 1) = INFINITY;

@@ -25,6 +25,9 @@ struct DelaunayNeighbors {
 /// Options of delaunay_neighbors(); the defaults live here and nowhere else.
 struct DelaunayOptions {
   int threads = 0;  //!< 0 = all cores; the result is identical for every thread count
+  /// R > 0: the lists need only bound each cell within the cube [−R, R]³ around its point (a
+  /// frame of 8 far vertices is triangulated too, see "Frame" below); 0: every Delaunay neighbour.
+  double offset_radius = 0.0;
 };
 
 /// Delaunay neighbours of every point, from CGAL's 3D Delaunay triangulation
@@ -60,13 +63,25 @@ struct DelaunayOptions {
 /// Nearly co-spherical samples (points on a sphere) give many edges through the near-common
 /// centre, with facets of tiny area (degrees above 100).
 ///
+/// Frame (options.offset_radius = R > 0): CGAL also triangulates the 8 corners of the cube
+/// [−L, L]³ around the centred sites, L = 2E + 2R with E their largest |coordinate|, and the
+/// corners are left out of the lists. Every site then lies inside the hull, so no insertion
+/// changes the hull or touches the infinite cells, whereas on a closed surface every sample is on
+/// the hull of the cloud: the 1M icosahedron cloud triangulates about a fifth faster. What it costs:
+/// a Delaunay edge of the cloud whose empty spheres all hold a corner is missing, but a corner is
+/// at least √3 (L − E) ≥ 2√3 R from every site, so its bisector with p misses the cube
+/// [−R, R]³ around p, and the cube clipped by the listed bisectors is still Vor(p) ∩ cube (the lists
+/// are a subset of the frameless ones, never a superset). Without effect when R > 1000 E (the
+/// corners would lie far out of scale) or the sites span no extent.
+///
 /// Cost: the triangulation dominates; one nearest-neighbour query per site sizes the perturbation;
 /// the star walk that reads the lists is memory bound. Peak memory: about 0.6-0.75 KB per point (measured at 1M points).
 ///
 /// @param[in] points   #P by 3, one row per point, any order, #P >= 0, all coordinates finite
-/// @param[in] options  thread count
+/// @param[in] options  thread count, offset radius (frame)
 /// @return site_of and copy_count (#P each), offsets (#P+1) and indices; each list is sorted ascending
-/// @throws std::invalid_argument if a coordinate is not finite or options.threads < 0
+/// @throws std::invalid_argument if a coordinate is not finite, options.threads < 0 or
+///         options.offset_radius is negative or not finite
 [[nodiscard]] DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options = {});
 
 }  // namespace vcm
