@@ -340,6 +340,11 @@ TEST(DelaunayNeighbors, ThreadCountsAgree) {
     EXPECT_EQ(one.offsets, two.offsets);
     EXPECT_EQ(one.indices, two.indices);
     EXPECT_EQ(one.indices, all.indices);
+    // With the frame (whose corners are co-spherical and coplanar in fours) too.
+    const DelaunayNeighbors framed_one = delaunay_neighbors(points, {.threads = 1, .offset_radius = 0.1});
+    const DelaunayNeighbors framed_two = delaunay_neighbors(points, {.threads = 2, .offset_radius = 0.1});
+    EXPECT_EQ(framed_one.offsets, framed_two.offsets);
+    EXPECT_EQ(framed_one.indices, framed_two.indices);
     if (!on_sphere) {
       EXPECT_LT(max_list_size(one), 60u);
     }
