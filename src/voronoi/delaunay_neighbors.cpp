@@ -22,6 +22,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/scalable_allocator.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -471,6 +472,12 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     result.site_of = std::move(sites.site_of);
     result.copy_count = std::move(sites.copy_count);
   });
+#ifdef CGAL_LINKED_WITH_TBB
+  // The parallel triangulation's cells came from TBB's scalable allocator, which keeps freed
+  // blocks for reuse; nothing after this stage allocates from it, so hand them back to the system
+  // (1M points: about 50-80 MB of resident memory through every later stage).
+  scalable_allocation_command(TBBMALLOC_CLEAN_ALL_BUFFERS, nullptr);
+#endif
   return result;
 }
 
