@@ -4,7 +4,8 @@
 // rows of the samples whose bisector with points.row(i) can bound the Voronoi cell Vor_C(p_i),
 // i.e. the vertices joined to p_i by an edge of the 3D Delaunay triangulation of C, in compressed
 // rows (CSR). A superset of the true Voronoi neighbours (bisector facet of positive area), up to
-// facets thinner than a 1e-9 relative perturbation of the sites; see delaunay_neighbors().
+// facets thinner than a 1e-9 relative perturbation of the sites; with an offset radius R, of those
+// whose facet can meet the cube [−R, R]³ around the point (the "Frame"); see delaunay_neighbors().
 #pragma once
 
 #include "vcm/types.h"
