@@ -6,11 +6,13 @@
 #include "vcm/io/read_point_cloud.h"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -177,6 +179,30 @@ TEST_F(WritePointCloud, UnwritableFolderThrowsAndLeavesNoFile) {
   }
   fs::permissions(directory_ / "locked", fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(directory_ / "locked"));
+}
+
+// A write that fails partway (here the file-size limit, EFBIG; a full disk gives ENOSPC the same
+// way) is reported from the writer's in-order stage, after blocks were formatted in parallel, and
+// the temporary file goes with it.
+TEST_F(WritePointCloud, FailureMidwayThrowsAndLeavesNoFile) {
+  struct rlimit original {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &original), 0);
+  const auto previous_handler = std::signal(SIGXFSZ, SIG_IGN);  // EFBIG instead of the signal
+  struct rlimit limited = original;
+  limited.rlim_cur = std::min<rlim_t>(original.rlim_max, rlim_t{1} << 20);  // 1 MiB
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &limited), 0);
+  for (const char* name : {"big.ply", "big.csv"}) {
+    const std::string path = path_of(name);
+    try {
+      vcm::write_point_cloud(path, columns, test_values(200000));  // several MB
+      ADD_FAILURE() << "no OutputError for " << name;
+    } catch (const vcm::OutputError& error) {
+      EXPECT_EQ(std::string(error.what()), path + ": cannot write (File too large)");
+    }
+  }
+  ::setrlimit(RLIMIT_FSIZE, &original);
+  std::signal(SIGXFSZ, previous_handler);
+  EXPECT_TRUE(folder_contents().empty());
 }
 
 TEST_F(WritePointCloud, RenameFailureRemovesTheTemporaryFile) {
