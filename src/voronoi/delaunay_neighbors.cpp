@@ -282,9 +282,11 @@ struct StarScratch {
 };
 
 // Step 3, dimension 3: the neighbours of v are the other vertices of its incident cells (infinite
-// cells included when v is on the hull). A depth-first walk over those cells, from cell to cell
-// across the three faces that contain v, visits each once. Only neighbor()/vertex() reads, so
-// many threads may walk at once (CGAL's incident_cells marks cells and is not thread safe).
+// cells included when v is on the hull). A breadth-first walk over those cells, from cell to cell
+// across the three faces that contain v, visits each once; breadth first, a cell is read several
+// steps after its prefetch (star walk at 1M: 0.88-0.92 s → 0.84-0.87 s against depth first).
+// Only neighbor()/vertex() reads, so many threads may walk at once (CGAL's incident_cells marks
+// cells and is not thread safe).
 void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& scratch,
                    std::vector<Eigen::Index>& neighbors) {
   scratch.cells_seen.clear();
@@ -292,9 +294,8 @@ void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& s
   scratch.pending.clear();
   scratch.pending.push_back(v->cell());
   scratch.cells_seen.insert(&*v->cell());
-  while (!scratch.pending.empty()) {
-    const CellHandle cell = scratch.pending.back();
-    scratch.pending.pop_back();
+  for (std::size_t next_pending = 0; next_pending < scratch.pending.size(); ++next_pending) {
+    const CellHandle cell = scratch.pending[next_pending];
     const int v_in_cell = cell->index(v);
     for (int j = 0; j < 4; ++j) {
       if (j == v_in_cell) continue;
@@ -304,7 +305,7 @@ void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& s
       const CellHandle next = cell->neighbor(j);
       if (scratch.cells_seen.insert(&*next)) {
         // The walk is bound by memory latency (cells are scattered in memory): start loading
-        // the cell now, it is read a few steps later.
+        // the cell now, it is read once the cells queued before it are done.
         __builtin_prefetch(&*next);
         scratch.pending.push_back(next);
       }
