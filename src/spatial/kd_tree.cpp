@@ -41,13 +41,19 @@ Points morton_sorted(const Points& points, const std::vector<std::uint32_t>& ord
 
 }  // namespace
 
+// Points per leaf. The leaves hold neighbouring rows of the Morton-ordered copy, so a leaf is a
+// few cache lines and larger leaves cost little to scan: 1M icosahedron points, the border test's
+// 64-nearest searches 1.95-2.11 s with 16, 1.85-2.03 s with 32, 2.04-2.31 s with 64; the sites'
+// 2-nearest 0.49-0.50 s with 16, 0.46-0.48 s with 32.
+constexpr std::size_t kLeafSize = 32;
+
 struct KdTree::Impl {
   explicit Impl(const Points& points)
       : original(points),
         row_of(detail::spatial_order(points)),
         sorted(morton_sorted(points, row_of)),
         adaptor{sorted},
-        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+        index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
     index.buildIndex();
   }
   [[nodiscard]] Eigen::Index row(std::size_t sorted_index) const { return static_cast<Eigen::Index>(row_of[sorted_index]); }
