@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <random>
@@ -198,17 +200,21 @@ void write_ply_header(ChunkedWriter& writer, const std::vector<OutputColumn>& co
 // Formats the rows in blocks, several blocks at once, and hands the blocks to the file in row
 // order (a TBB pipeline: serial numbering, parallel formatting, serial in-order writing).
 // format_row(row, destination) writes at most row_bytes and returns the end. 1M rows of 31
-// columns as CSV: 2.7 s on one thread.
+// columns as CSV: 2.7 s on one thread. A write error is not thrown inside the pipeline, which
+// would leave the blocks in flight undestroyed (LeakSanitizer saw them): it is kept, no further
+// block is started or written, and it is rethrown once the pipeline has drained.
 template <class FormatRow>
 void write_rows(ChunkedWriter& writer, Eigen::Index row_count, std::size_t row_bytes, const FormatRow& format_row) {
   constexpr Eigen::Index kBlockRows = 1024;
   Eigen::Index next_row = 0;
+  std::exception_ptr write_error;       // set by the writing stage only, read after the pipeline
+  std::atomic<bool> write_failed{false};  // what the numbering stage may read meanwhile
   const auto tokens = static_cast<std::size_t>(2 * tbb::this_task_arena::max_concurrency());
   tbb::parallel_pipeline(
       tokens,
       tbb::make_filter<void, Eigen::Index>(tbb::filter_mode::serial_in_order,
                                            [&](tbb::flow_control& control) -> Eigen::Index {
-                                             if (next_row >= row_count) {
+                                             if (next_row >= row_count || write_failed.load()) {
                                                control.stop();
                                                return 0;
                                              }
@@ -226,9 +232,16 @@ void write_rows(ChunkedWriter& writer, Eigen::Index row_count, std::size_t row_b
                 block.resize(static_cast<std::size_t>(position - block.data()));
                 return block;
               }) &
-          tbb::make_filter<std::vector<char>, void>(
-              tbb::filter_mode::serial_in_order,
-              [&](const std::vector<char>& block) { writer.append({block.data(), block.size()}); }));
+          tbb::make_filter<std::vector<char>, void>(tbb::filter_mode::serial_in_order, [&](const std::vector<char>& block) {
+            if (write_error) return;
+            try {
+              writer.append({block.data(), block.size()});
+            } catch (...) {
+              write_error = std::current_exception();
+              write_failed = true;
+            }
+          }));
+  if (write_error) std::rethrow_exception(write_error);
 }
 
 void write_binary_rows(ChunkedWriter& writer, const std::vector<OutputColumn>& columns,
