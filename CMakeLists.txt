@@ -29,7 +29,10 @@ add_library(vcm ${VCM_SOURCES})
 target_include_directories(vcm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(vcm PUBLIC Eigen3::Eigen PRIVATE TBB::tbb CGAL::CGAL CGAL::TBB_support)
-target_compile_options(vcm PRIVATE -Wall -Wextra -Wpedantic)
+# No fused multiply-add: the baseline x86-64 build has none, and the kernels that are also compiled
+# for AVX2 and AVX-512 (target_clones, picked at load time) must round every product as it does,
+# so that outputs do not depend on the CPU.
+target_compile_options(vcm PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
 set_target_properties(vcm PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The command-line program: one file per subcommand.

@@ -2,17 +2,19 @@
 #include "spatial/matrix_sum_tree.h"
 
 #include "common/parallel.h"
+#include "spatial/leaf_ball_sums.h"
 
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <unordered_map>
 
 namespace vcm::detail {
 namespace {
 
-constexpr std::uint32_t kLeafSize = 16;
+constexpr std::uint32_t kLeafSize = kLeafLanes;  // a leaf's queries fill the kernel's lanes
 // Query groups: the subtrees of at most this many points whose parent holds more. A fixed rule,
 // so that the order in which each point's sum is accumulated does not depend on the thread count.
 constexpr std::uint32_t kGroupPoints = 256;
@@ -75,13 +77,18 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
   const auto count = static_cast<std::uint32_t>(points.rows());
   input_row_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) input_row_[i] = i;
-  positions_.resize(count);
   matrices_.resize(count);
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
   nodes_.resize(subtree_nodes(count, memo));
   // Each node's index follows from the sizes alone (preorder: left child next, then the right
   // subtree), so the two halves can be built at once and the tree is the same for any threads.
+  // The positions again, one row per axis, for the kernel's lanes (padded: see leaf_ball_sums.h).
+  // Not zeroed first (the leaves write every point, in parallel): only the padding is.
+  coordinate_stride_ = count + kLeafLanes;
+  coordinate_rows_ = std::make_unique_for_overwrite<double[]>(3 * coordinate_stride_);
+  for (int axis = 0; axis < 3; ++axis)
+    std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kLeafLanes, 0.0);
   build(points, matrices, memo, 0, 0, count);
 }
 
@@ -97,17 +104,17 @@ void MatrixSumTree::build(const Points& points, const CovarianceList& matrices,
   if (size <= kLeafSize) {
     // A leaf: its points and matrices, permuted into tree order so leaves read contiguous memory.
     for (std::uint32_t i = begin; i < end; ++i) {
-      positions_[i] = points.row(input_row_[i]).transpose();
+      for (int axis = 0; axis < 3; ++axis) coordinate_rows_[axis * coordinate_stride_ + i] = points(input_row_[i], axis);
       matrices_[i] = pack(matrices[input_row_[i]]);
     }
-    node.box_min = node.box_max = positions_[begin];
+    node.box_min = node.box_max = position(begin);
     for (std::uint32_t i = begin; i < end; ++i) {
-      node.box_min = node.box_min.cwiseMin(positions_[i]);
-      node.box_max = node.box_max.cwiseMax(positions_[i]);
+      node.box_min = node.box_min.cwiseMin(position(i));
+      node.box_max = node.box_max.cwiseMax(position(i));
       accumulate(node.sum, matrices_[i]);
     }
     node.center = 0.5 * (node.box_min + node.box_max);
-    for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (positions_[i] - node.center).norm());
+    for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (position(i) - node.center).norm());
     return;
   }
   Eigen::Vector3d lo = points.row(input_row_[begin]).transpose(), hi = lo;
@@ -143,47 +150,51 @@ void MatrixSumTree::build(const Points& points, const CovarianceList& matrices,
 }
 
 // The sums of one query group (the subtree of node `root`): a matrix per node of the subtree,
-// added to all of its points at the end, and a matrix per point.
+// added to all of its points at the end, and a matrix per point, stored by entry.
 struct MatrixSumTree::GroupSums {
   double radius = 0.0, squared_radius = 0.0;
   bool ball = true;
+  SimdWidth simd = SimdWidth::Sse2;
   std::int32_t root = 0;
   std::uint32_t first_point = 0;
-  std::vector<PackedSymmetric> node_sums, point_sums;
+  std::vector<PackedSymmetric> node_sums;
+  // Six rows (the packed entries), one column per point of the group, each row padded by
+  // kLeafLanes so that the kernel may read a whole leaf's lanes from any point.
+  std::vector<double> point_sums;
+  std::size_t stride = 0;
+  double& point_sum(std::uint32_t point, int entry) { return point_sums[entry * stride + (point - first_point)]; }
 };
 
 void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& sums) const {
-  // The leaf's bounding sphere decides more queries than its box: a tilted patch of surface
-  // leaves most of its box empty. Unlike the box tests, the sphere's can round the other way
-  // than the points' own, so it decides only with a margin far above the rounding errors of
-  // |x − c| and of the reach (relative to r + reach) and of coordinates as large as the
-  // centre's; points closer than that to the sphere are tested.
+  if (sums.ball) {  // every query of the leaf against every point, in SIMD lanes (leaf_ball_sums.h)
+    LeafQueries queries{};
+    for (int axis = 0; axis < 3; ++axis) queries.coordinates[axis] = coordinate_row(axis) + query.begin;
+    for (int k = 0; k < 6; ++k) queries.sums[k] = &sums.point_sum(query.begin, k);
+    queries.count = query.end - query.begin;
+    LeafSources sources{};
+    for (int axis = 0; axis < 3; ++axis) sources.coordinates[axis] = coordinate_row(axis) + source.begin;
+    sources.matrices = matrices_.data() + source.begin;
+    sources.count = source.end - source.begin;
+    add_ball_sums(queries, sources, sums.squared_radius, sums.simd);
+    return;
+  }
+  // The hat: a query beyond the leaf's bounding sphere by more than r gets weight 0 from every
+  // point. The sphere's test can round the other way than the points' own, so it skips only with
+  // a margin far above the rounding errors of |x − c| and of the reach (relative to r + reach)
+  // and of coordinates as large as the centre's.
   const double margin = 1e-13 * (sums.radius + source.reach + source.center.cwiseAbs().maxCoeff());
-  const double inside = sums.radius - margin - source.reach, outside = sums.radius + margin + source.reach;
-  // Compared squared (no square root per pair); a negative `inside` admits no query.
-  const double squared_inside = inside > 0.0 ? inside * inside : -1.0, squared_outside = outside * outside;
+  const double outside = sums.radius + margin + source.reach;
   for (std::uint32_t q = query.begin; q < query.end; ++q) {
-    const Eigen::Vector3d x = positions_[q];
-    const double squared_to_center = (x - source.center).squaredNorm();
-    if (squared_to_center > squared_outside) continue;
-    PackedSymmetric total = sums.point_sums[q - sums.first_point];  // a local copy stays in registers
-    if (sums.ball && squared_to_center <= squared_inside) {
-      accumulate(total, source.sum);  // eq. 2.2: the whole leaf lies in B(x, r)
-    } else if (sums.ball) {
-      // Without branches: about half of a straddling leaf's points lie inside, so a test per
-      // point would be mispredicted half of the time. A weight of 0 adds +0 (finite matrices).
-      for (std::uint32_t p = source.begin; p < source.end; ++p) {
-        const double squared = (positions_[p] - x).squaredNorm();
-        accumulate(total, matrices_[p], squared <= sums.squared_radius ? 1.0 : 0.0);
-      }
-    } else {
-      for (std::uint32_t p = source.begin; p < source.end; ++p) {
-        // The hat's weight is 0 on the sphere |p − x| = r and beyond.
-        const double squared = (positions_[p] - x).squaredNorm();
-        accumulate(total, matrices_[p], std::max(0.0, 1.0 - std::sqrt(squared) / sums.radius));
-      }
+    const Eigen::Vector3d x = position(q);
+    if ((x - source.center).squaredNorm() > outside * outside) continue;
+    PackedSymmetric total;  // a local copy stays in registers
+    for (int k = 0; k < 6; ++k) total[k] = sums.point_sum(q, k);
+    for (std::uint32_t p = source.begin; p < source.end; ++p) {
+      // The hat's weight is 0 on the sphere |p − x| = r and beyond.
+      const double squared = (position(p) - x).squaredNorm();
+      accumulate(total, matrices_[p], std::max(0.0, 1.0 - std::sqrt(squared) / sums.radius));
     }
-    sums.point_sums[q - sums.first_point] = total;
+    for (int k = 0; k < 6; ++k) sums.point_sum(q, k) = total[k];
   }
 }
 
@@ -209,8 +220,9 @@ void MatrixSumTree::traverse(std::int32_t query, std::int32_t source, GroupSums&
 
 CovarianceList MatrixSumTree::sums_at_points(double radius, bool ball, int threads,
                                              const ProgressCallback& progress) const {
-  CovarianceList result(positions_.size(), Covariance::Zero());
+  CovarianceList result(input_row_.size(), Covariance::Zero());
   if (nodes_.empty()) return result;
+  const SimdWidth simd = widest_simd();
   std::vector<std::int32_t> groups;
   for (std::int32_t node = 0; node < static_cast<std::int32_t>(nodes_.size());) {
     const Node& n = nodes_[node];
@@ -221,11 +233,11 @@ CovarianceList MatrixSumTree::sums_at_points(double radius, bool ball, int threa
       ++node;
     }
   }
-  const std::size_t points_per_progress = std::max<std::size_t>(1, positions_.size() / groups.size());
+  const std::size_t points_per_progress = std::max<std::size_t>(1, input_row_.size() / groups.size());
   ProgressCallback group_progress = nullptr;
   if (progress)
     group_progress = [&](std::size_t done, std::size_t total) {
-      progress(std::min(done * points_per_progress, positions_.size()), total * points_per_progress);
+      progress(std::min(done * points_per_progress, input_row_.size()), total * points_per_progress);
     };
   for_each_index(
       groups.size(), threads, group_progress,
@@ -235,10 +247,12 @@ CovarianceList MatrixSumTree::sums_at_points(double radius, bool ball, int threa
         sums.radius = radius;
         sums.squared_radius = radius * radius;
         sums.ball = ball;
+        sums.simd = simd;
         sums.root = groups[g];
         sums.first_point = root.begin;
         sums.node_sums.assign(static_cast<std::size_t>(root.subtree_end - groups[g]), PackedSymmetric{});
-        sums.point_sums.assign(root.end - root.begin, PackedSymmetric{});
+        sums.stride = root.end - root.begin + kLeafLanes;
+        sums.point_sums.assign(6 * sums.stride, 0.0);
         traverse(groups[g], 0, sums);
         // Push each node's sum down to its points (preorder: parents before children).
         for (std::int32_t node = groups[g]; node < root.subtree_end; ++node) {
@@ -248,11 +262,15 @@ CovarianceList MatrixSumTree::sums_at_points(double radius, bool ball, int threa
             accumulate(sums.node_sums[n.left - groups[g]], whole);
             accumulate(sums.node_sums[n.right - groups[g]], whole);
           } else {
-            for (std::uint32_t i = n.begin; i < n.end; ++i) accumulate(sums.point_sums[i - root.begin], whole);
+            for (std::uint32_t i = n.begin; i < n.end; ++i)
+              for (int k = 0; k < 6; ++k) sums.point_sum(i, k) += whole[k];
           }
         }
-        for (std::uint32_t i = root.begin; i < root.end; ++i)
-          result[input_row_[i]] = unpack(sums.point_sums[i - root.begin]);
+        for (std::uint32_t i = root.begin; i < root.end; ++i) {
+          PackedSymmetric total;
+          for (int k = 0; k < 6; ++k) total[k] = sums.point_sum(i, k);
+          result[input_row_[i]] = unpack(total);
+        }
       },
       1);
   return result;

@@ -14,6 +14,7 @@
 #include "vcm/types.h"
 
 #include <array>
+#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -55,9 +56,16 @@ class MatrixSumTree {
   void leaf_pair(const Node& query, const Node& source, GroupSums& sums) const;
 
   std::vector<Node> nodes_;                  // preorder: a subtree is a contiguous range
-  std::vector<Eigen::Vector3d> positions_;   // permuted into tree order
   std::vector<PackedSymmetric> matrices_;    // permuted into tree order
   std::vector<std::uint32_t> input_row_;     // tree order → input row
+  // The points in tree order, as an x row, a y row and a z row (the kernel's lanes), each followed
+  // by kLeafLanes zeros.
+  std::unique_ptr<double[]> coordinate_rows_;
+  std::size_t coordinate_stride_ = 0;
+  [[nodiscard]] const double* coordinate_row(int axis) const { return coordinate_rows_.get() + axis * coordinate_stride_; }
+  [[nodiscard]] Eigen::Vector3d position(std::uint32_t i) const {
+    return {coordinate_rows_[i], coordinate_rows_[coordinate_stride_ + i], coordinate_rows_[2 * coordinate_stride_ + i]};
+  }
 };
 
 }  // namespace vcm::detail

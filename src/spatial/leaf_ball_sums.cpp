@@ -1,0 +1,94 @@
+// src/spatial/leaf_ball_sums.cpp — see leaf_ball_sums.h.
+//
+// Why lanes: a pair of leaves that the tree could not settle (neither disjoint from nor inside
+// every query ball) has about half of its point pairs inside. A test and a branch per pair was
+// mispredicted half of the time; settling queries first by the leaf's bounding sphere cost as
+// much again. Here every query of the leaf is tested against every point without branches, 8, 4
+// or 2 queries per instruction (a weight of 1 or +0; the matrices are finite, so +0 · m adds +0).
+// The lanes are GCC vector extensions as wide as one register of the target, so the compiler need
+// not decide whether to vectorize, and one version is compiled per instruction set and picked at
+// run time (the baseline x86-64 build has only SSE2). The library is built without FMA
+// contraction, so every product and sum is rounded as in the baseline.
+#include "spatial/leaf_ball_sums.h"
+
+#include <cstring>
+#include <limits>
+
+namespace vcm::detail {
+namespace {
+
+// GCC ignores vector_size on a type that depends on a template parameter: one pair per width.
+using Lanes2 = double __attribute__((vector_size(16)));
+using Lanes4 = double __attribute__((vector_size(32)));
+using Lanes8 = double __attribute__((vector_size(64)));
+using LaneMask2 = std::int64_t __attribute__((vector_size(16)));
+using LaneMask4 = std::int64_t __attribute__((vector_size(32)));
+using LaneMask8 = std::int64_t __attribute__((vector_size(64)));
+
+template <typename Lanes, typename LaneMask>
+[[gnu::always_inline]] inline void add_ball_sums_in_lanes(const LeafQueries& queries, const LeafSources& sources,
+                                                          double squared_radius) {
+  constexpr int width = sizeof(Lanes) / sizeof(double);
+  static_assert(sizeof(LaneMask) == sizeof(Lanes) && width > 1 && kLeafLanes % width == 0);
+  constexpr int blocks = kLeafLanes / width;
+  // Local copies, so that the compiler need not check at every point whether the sums overlap
+  // the inputs; with AVX-512 they stay in registers.
+  Lanes x[3][blocks], sum[6][blocks];
+  for (int axis = 0; axis < 3; ++axis) std::memcpy(x[axis], queries.coordinates[axis], sizeof x[axis]);
+  for (int k = 0; k < 6; ++k) std::memcpy(sum[k], queries.sums[k], sizeof sum[k]);
+  const LaneMask one = (LaneMask)(Lanes{} + 1.0);  // a vector cast keeps the bits
+  const double *source_x = sources.coordinates[0], *source_y = sources.coordinates[1], *source_z = sources.coordinates[2];
+  for (std::uint32_t p = 0; p < sources.count; ++p) {
+    const PackedSymmetric& m = sources.matrices[p];
+    for (int block = 0; block < blocks; ++block) {
+      const Lanes dx = source_x[p] - x[0][block], dy = source_y[p] - x[1][block], dz = source_z[p] - x[2][block];
+      const LaneMask inside = dx * dx + dy * dy + dz * dz <= squared_radius;  // all ones or zero
+      const Lanes weight = (Lanes)(inside & one);                             // 1.0 or +0.0
+      for (int k = 0; k < 6; ++k) sum[k][block] += weight * m[k];
+    }
+  }
+  for (int k = 0; k < 6; ++k) std::memcpy(queries.sums[k], sum[k], queries.count * sizeof(double));
+}
+
+__attribute__((target("avx512f"))) void add_ball_sums_avx512(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
+  add_ball_sums_in_lanes<Lanes8, LaneMask8>(queries, sources, squared_radius);
+}
+
+__attribute__((target("avx2"))) void add_ball_sums_avx2(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
+  add_ball_sums_in_lanes<Lanes4, LaneMask4>(queries, sources, squared_radius);
+}
+
+void add_ball_sums_sse2(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
+  add_ball_sums_in_lanes<Lanes2, LaneMask2>(queries, sources, squared_radius);
+}
+
+SimdWidth detect_widest_simd() {
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return SimdWidth::Avx512;
+  if (__builtin_cpu_supports("avx2")) return SimdWidth::Avx2;
+  return SimdWidth::Sse2;
+}
+
+}  // namespace
+
+SimdWidth widest_simd() {
+  static const SimdWidth widest = detect_widest_simd();
+  return widest;
+}
+
+std::vector<SimdWidth> supported_simd_widths() {
+  std::vector<SimdWidth> widths{SimdWidth::Sse2};
+  if (widest_simd() != SimdWidth::Sse2) widths.push_back(SimdWidth::Avx2);
+  if (widest_simd() == SimdWidth::Avx512) widths.push_back(SimdWidth::Avx512);
+  return widths;
+}
+
+void add_ball_sums(const LeafQueries& queries, const LeafSources& sources, double squared_radius, SimdWidth width) {
+  switch (width) {
+    case SimdWidth::Avx512: return add_ball_sums_avx512(queries, sources, squared_radius);
+    case SimdWidth::Avx2: return add_ball_sums_avx2(queries, sources, squared_radius);
+    case SimdWidth::Sse2: return add_ball_sums_sse2(queries, sources, squared_radius);
+  }
+}
+
+}  // namespace vcm::detail
