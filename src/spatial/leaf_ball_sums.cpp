@@ -5,25 +5,14 @@
 // mispredicted half of the time; settling queries first by the leaf's bounding sphere cost as
 // much again. Here every query of the leaf is tested against every point without branches, 8, 4
 // or 2 queries per instruction (a weight of 1 or +0; the matrices are finite, so +0 · m adds +0).
-// The lanes are GCC vector extensions as wide as one register of the target, so the compiler need
-// not decide whether to vectorize, and one version is compiled per instruction set and picked at
-// run time (the baseline x86-64 build has only SSE2). The library is built without FMA
-// contraction, so every product and sum is rounded as in the baseline.
+// The lanes are GCC vector extensions as wide as one register of the target (common/simd.h), so
+// the compiler need not decide whether to vectorize.
 #include "spatial/leaf_ball_sums.h"
 
 #include <cstring>
-#include <limits>
 
 namespace vcm::detail {
 namespace {
-
-// GCC ignores vector_size on a type that depends on a template parameter: one pair per width.
-using Lanes2 = double __attribute__((vector_size(16)));
-using Lanes4 = double __attribute__((vector_size(32)));
-using Lanes8 = double __attribute__((vector_size(64)));
-using LaneMask2 = std::int64_t __attribute__((vector_size(16)));
-using LaneMask4 = std::int64_t __attribute__((vector_size(32)));
-using LaneMask8 = std::int64_t __attribute__((vector_size(64)));
 
 template <typename Lanes, typename LaneMask>
 [[gnu::always_inline]] inline void add_ball_sums_in_lanes(const LeafQueries& queries, const LeafSources& sources,
@@ -62,26 +51,7 @@ void add_ball_sums_sse2(const LeafQueries& queries, const LeafSources& sources, 
   add_ball_sums_in_lanes<Lanes2, LaneMask2>(queries, sources, squared_radius);
 }
 
-SimdWidth detect_widest_simd() {
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f")) return SimdWidth::Avx512;
-  if (__builtin_cpu_supports("avx2")) return SimdWidth::Avx2;
-  return SimdWidth::Sse2;
-}
-
 }  // namespace
-
-SimdWidth widest_simd() {
-  static const SimdWidth widest = detect_widest_simd();
-  return widest;
-}
-
-std::vector<SimdWidth> supported_simd_widths() {
-  std::vector<SimdWidth> widths{SimdWidth::Sse2};
-  if (widest_simd() != SimdWidth::Sse2) widths.push_back(SimdWidth::Avx2);
-  if (widest_simd() == SimdWidth::Avx512) widths.push_back(SimdWidth::Avx512);
-  return widths;
-}
 
 void add_ball_sums(const LeafQueries& queries, const LeafSources& sources, double squared_radius, SimdWidth width) {
   switch (width) {

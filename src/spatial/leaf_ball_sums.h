@@ -8,24 +8,15 @@
 // the sums are bit-identical whatever the vector width, and equal to that loop's.
 #pragma once
 
+#include "common/simd.h"
 #include "spatial/matrix_sum_tree.h"
 
 #include <cstdint>
-#include <vector>
 
 namespace vcm::detail {
 
 /// Queries per call: the range-sum tree's leaf size.
 constexpr std::uint32_t kLeafLanes = 16;
-
-/// Doubles per SIMD register of the instruction set the kernel is compiled for.
-enum class SimdWidth { Sse2 = 2, Avx2 = 4, Avx512 = 8 };
-
-/// The widest set this CPU runs (detected once).
-SimdWidth widest_simd();
-
-/// Every width this CPU runs, narrowest first (for tests).
-std::vector<SimdWidth> supported_simd_widths();
 
 /// One leaf's queries. Each row must be readable for kLeafLanes entries (the caller pads it);
 /// only the first `count` sums are written.
