@@ -3,7 +3,7 @@
 
 #include "common/parallel.h"
 #include "common/pseudo_angle.h"
-#include "spatial/spatial_order.h"
+#include "spatial/leaf_radius_search.h"
 #include "vcm/spatial/kd_tree.h"
 
 #include <Eigen/Eigenvalues>
@@ -13,7 +13,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -59,46 +61,55 @@ Eigen::Vector3d fitted_normal(const std::vector<Eigen::Vector3d>& offsets, const
 // Nearest samples (within r) that decide whether p is on an open border.
 constexpr int kBorderNeighbors = 64;
 
-// The `count` samples nearest to x within `radius` (ties by row), in the tree's visiting order.
-// A k-nearest search keeps its candidates sorted, which costs O(k) per candidate at k = 64;
-// instead the points within a guessed radius are collected and the nearest kept, the guess
-// growing until it holds `count` samples or reaches `radius`. `guess` carries the last search's
-// reach from one query to the next (neighbouring queries have similar densities); it changes the
-// work, not the result: the kept samples, and their order, do not depend on it.
-void nearest_within(const KdTree& tree, const Eigen::Vector3d& x, int count, double radius, double& guess,
-                    std::vector<Neighbor>& found) {
+// Keeps, of `found` (every sample within some radius of x), the `count` nearest (ties by row), in
+// their order in `found`.
+void keep_nearest(int count, std::vector<Neighbor>& found) {
+  if (static_cast<int>(found.size()) <= count) return;
+  // The count-th smallest distance (a selection on plain doubles), then a pass that keeps the
+  // samples closer than it and, of those exactly at it, the ones with the smallest rows.
+  thread_local std::vector<double> distances;
+  distances.clear();
+  for (const Neighbor& neighbor : found) distances.push_back(neighbor.squared_distance);
+  std::nth_element(distances.begin(), distances.begin() + (count - 1), distances.end());
+  const double last = distances[static_cast<std::size_t>(count - 1)];
+  const auto closer = std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
+  Eigen::Index last_row = std::numeric_limits<Eigen::Index>::max();  // every tie kept: the usual case
+  if (std::count(distances.begin(), distances.end(), last) > count - closer) {
+    thread_local std::vector<Eigen::Index> tied;
+    tied.clear();
+    for (const Neighbor& neighbor : found)
+      if (neighbor.squared_distance == last) tied.push_back(neighbor.index);
+    std::nth_element(tied.begin(), tied.begin() + (count - closer - 1), tied.end());
+    last_row = tied[static_cast<std::size_t>(count - closer - 1)];
+  }
+  std::erase_if(found, [&](const Neighbor& n) {
+    return n.squared_distance > last || (n.squared_distance == last && n.index > last_row);
+  });
+}
+
+// For each point of a leaf of `search`, the `count` samples nearest to it within `radius` (ties by
+// row), in the search's order. The points within a guessed reach are collected for the whole leaf
+// and the nearest kept, the reach growing until every point of the leaf has `count` samples or
+// it is `radius`. `guess` carries a reach from one leaf to the next (neighbouring leaves have
+// similar densities): just beyond the farthest kept sample, so one search usually suffices. It
+// changes the work, not the result: the kept samples, and their order, do not depend on it.
+void nearest_within(const detail::LeafRadiusSearch& search, std::size_t leaf, int count, double radius, double& guess,
+                    std::array<std::vector<Neighbor>, detail::kSearchLanes>& found) {
+  const std::size_t queries = search.leaf_rows(leaf).size();
   double reach = std::min(radius, guess > 0.0 ? guess : radius);
   for (;;) {
-    tree.within_radius(x, reach, found);
-    if (static_cast<int>(found.size()) >= count || reach >= radius) break;
+    search.within_radius(leaf, reach, found);
+    bool enough = true;
+    for (std::size_t q = 0; q < queries; ++q) enough = enough && static_cast<int>(found[q].size()) >= count;
+    if (enough || reach >= radius) break;
     reach = std::min(radius, 1.6 * reach);
   }
-  if (static_cast<int>(found.size()) > count) {
-    // The count-th smallest distance (a selection on plain doubles), then a pass that keeps the
-    // samples closer than it and, of those exactly at it, the ones with the smallest rows.
-    thread_local std::vector<double> distances;
-    distances.clear();
-    for (const Neighbor& neighbor : found) distances.push_back(neighbor.squared_distance);
-    std::nth_element(distances.begin(), distances.begin() + (count - 1), distances.end());
-    const double last = distances[static_cast<std::size_t>(count - 1)];
-    const auto closer = std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
-    Eigen::Index last_row = std::numeric_limits<Eigen::Index>::max();  // every tie kept: the usual case
-    if (std::count(distances.begin(), distances.end(), last) > count - closer) {
-      thread_local std::vector<Eigen::Index> tied;
-      tied.clear();
-      for (const Neighbor& neighbor : found)
-        if (neighbor.squared_distance == last) tied.push_back(neighbor.index);
-      std::nth_element(tied.begin(), tied.begin() + (count - closer - 1), tied.end());
-      last_row = tied[static_cast<std::size_t>(count - closer - 1)];
-    }
-    std::erase_if(found, [&](const Neighbor& n) {
-      return n.squared_distance > last || (n.squared_distance == last && n.index > last_row);
-    });
-  }
-  // Next time aim a little beyond the count-th sample, so one search usually suffices.
   double farthest = 0.0;
-  for (const Neighbor& neighbor : found) farthest = std::max(farthest, neighbor.squared_distance);
-  if (!found.empty()) guess = 1.12 * std::sqrt(farthest);
+  for (std::size_t q = 0; q < queries; ++q) {
+    keep_nearest(count, found[q]);
+    for (const Neighbor& neighbor : found[q]) farthest = std::max(farthest, neighbor.squared_distance);
+  }
+  if (farthest > 0.0) guess = 1.12 * std::sqrt(farthest);
 }
 
 // Directions in the tangent plane are binned by their pseudo-angle (common/pseudo_angle.h) taken
@@ -230,30 +241,37 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   // The empty angle is read off the kBorderNeighbors nearest samples within r, not all of
   // B(p, r): the ring nearest to p already shows an open half-plane, and the cost stays flat
   // when B(p, r) holds thousands of points (1M-point clouds with r = 0.1 hold ~3,500).
-  const KdTree tree(points);
-  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
-  detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
-    thread_local std::vector<Neighbor> neighbors;
-    thread_local std::vector<Eigen::Vector2d> directions;
-    thread_local std::vector<Eigen::Vector3d> offsets;  // q − p for the neighbours q (p included)
-    thread_local double reach_guess = 0.0;
-    const auto i = static_cast<Eigen::Index>(order[k]);
-    nearest_within(tree, points.row(i).transpose(), kBorderNeighbors, convolution_radius, reach_guess, neighbors);
-    offsets.clear();
-    const Eigen::Vector3d p = points.row(i).transpose();
-    for (const Neighbor& neighbor : neighbors) offsets.push_back(points.row(neighbor.index).transpose() - p);
-    const Eigen::Vector3d normal = fitted_normal(offsets, analysis.normals.row(i).transpose());
-    result.border_samples[i] = has_empty_angle(offsets, normal, options.border_gap, directions) ? 1 : 0;
-  });
+  const detail::LeafRadiusSearch search(points);  // queries a leaf of nearby points at a time
+  detail::for_each_index(
+      search.leaf_count(), options.threads, nullptr,
+      [&](std::size_t leaf) {
+        thread_local std::array<std::vector<Neighbor>, detail::kSearchLanes> found;
+        thread_local std::vector<Eigen::Vector2d> directions;
+        thread_local std::vector<Eigen::Vector3d> offsets;  // q − p for the neighbours q (p included)
+        thread_local double reach_guess = 0.0;
+        nearest_within(search, leaf, kBorderNeighbors, convolution_radius, reach_guess, found);
+        const std::span<const std::uint32_t> rows = search.leaf_rows(leaf);
+        for (std::size_t q = 0; q < rows.size(); ++q) {
+          const Eigen::Index i = rows[q];
+          offsets.clear();
+          const Eigen::Vector3d p = points.row(i).transpose();
+          for (const Neighbor& neighbor : found[q]) offsets.push_back(points.row(neighbor.index).transpose() - p);
+          const Eigen::Vector3d normal = fitted_normal(offsets, analysis.normals.row(i).transpose());
+          result.border_samples[i] = has_empty_angle(offsets, normal, options.border_gap, directions) ? 1 : 0;
+        }
+      },
+      16);
   bool any_border = false;
   {
     // The band: every point within r of a border sample. Marked from the border samples, which
     // are few, so closed surfaces pay nothing; sequential, so no two threads write one flag.
     std::vector<Neighbor> neighbors;
+    std::unique_ptr<const KdTree> tree;  // built only if there is a border
     for (Eigen::Index i = 0; i < count; ++i) {
       if (result.border_samples[i] == 0) continue;
       any_border = true;
-      tree.within_radius(points.row(i).transpose(), convolution_radius, neighbors);
+      if (!tree) tree = std::make_unique<const KdTree>(points);
+      tree->within_radius(points.row(i).transpose(), convolution_radius, neighbors);
       for (const Neighbor& neighbor : neighbors) result.boundary[neighbor.index] = 1;
     }
   }

@@ -166,6 +166,25 @@ TEST(Features, FoldedRectangleTenDegrees) {
   EXPECT_EQ(outer_flagged, 0);
 }
 
+// Results do not depend on the thread count: the border samples' neighbours are searched a leaf
+// at a time with a reach guessed from the leaf before, which changes the work a thread does, not
+// the samples found nor their order. On the folded rectangle, open borders and a crease.
+TEST(Features, SameForOneAndTwoThreads) {
+  const double r = 0.05;
+  const FoldedRun run = folded_run(10.0, 0.5, r);
+  const double threshold = threshold_for_angle(radians(10.0));
+  const Features one = features(run.fold.positions, run.vcm, run.analysis, r, {.threshold = threshold, .threads = 1});
+  const Features two = features(run.fold.positions, run.vcm, run.analysis, r, {.threshold = threshold, .threads = 2});
+  ASSERT_GT(one.border_samples.sum(), 0);
+  ASSERT_GT(one.edge.sum(), 0);
+  EXPECT_EQ(one.border_samples, two.border_samples);
+  EXPECT_EQ(one.boundary, two.boundary);
+  EXPECT_EQ(one.edge, two.edge);
+  EXPECT_EQ(one.corner, two.corner);
+  EXPECT_EQ(one.edge_scores, two.edge_scores);
+  EXPECT_EQ(one.edge_directions, two.edge_directions);
+}
+
 // Proposition 7.1 off the crease line: the mean edge score at in-face distance d follows the
 // first-order profile (crease cells + face needles) within 8% for d ≤ 0.8 r.
 TEST(Features, CreaseProfileFollowsFirstOrderModel) {

@@ -1,0 +1,208 @@
+// src/spatial/leaf_radius_search.cpp — see leaf_radius_search.h.
+//
+// Why: the open-border test asks, for every point, for its 64 nearest samples within r. One
+// nanoflann search per point tested each candidate with a branch and pushed it into a result set
+// (a third of the test's time at 1M points). Here the 16 queries of a leaf share one walk of the
+// tree: every leaf of points whose box comes within the radius of the queries' box is tested
+// against all 16 queries in SIMD lanes, and each hit is appended without a branch.
+#include "spatial/leaf_radius_search.h"
+
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+#include <cstring>
+#include <unordered_map>
+
+namespace vcm::detail {
+namespace {
+
+// Subtrees with more points than this are built in parallel with their sibling.
+constexpr std::uint32_t kParallelBuildPoints = 32768;
+
+// Nodes of the subtree over `count` points (halved until a leaf): the tree's shape depends on the
+// count alone, so every node's index is known before it is built, in parallel.
+std::uint32_t subtree_nodes(std::uint32_t count, std::unordered_map<std::uint32_t, std::uint32_t>& memo) {
+  if (count <= kSearchLanes) return 1;
+  if (const auto found = memo.find(count); found != memo.end()) return found->second;
+  const std::uint32_t nodes = 1 + subtree_nodes(count / 2, memo) + subtree_nodes(count - count / 2, memo);
+  memo.emplace(count, nodes);
+  return nodes;
+}
+
+double squared_box_gap(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
+                       const Eigen::Vector3d& b_hi) {
+  double total = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double gap = std::max({b_lo[k] - a_hi[k], a_lo[k] - b_hi[k], 0.0});
+    total += gap * gap;
+  }
+  return total;
+}
+
+// The found points of each lane, appended without a branch: every candidate is written at its
+// lane's next slot, which advances only for a hit (the slots are sized for every candidate).
+struct LaneHits {
+  Neighbor* slots[kSearchLanes];
+  std::uint32_t count[kSearchLanes];
+};
+
+// One source leaf against the kSearchLanes queries: d² = Σ (x − p)² over x, y, z in order, as
+// nanoflann's L2 adaptor computes it, kept when d² ≤ r².
+template <typename Lanes, typename LaneMask>
+[[gnu::always_inline]] inline void test_source_leaf(const double (&query)[3][kSearchLanes], const double* const (&rows)[3],
+                                                    const std::uint32_t* input_row, std::uint32_t begin, std::uint32_t end,
+                                                    double squared_radius, LaneHits& hits) {
+  constexpr int width = sizeof(Lanes) / sizeof(double);
+  static_assert(sizeof(LaneMask) == sizeof(Lanes) && width > 1 && kSearchLanes % width == 0);
+  constexpr int blocks = kSearchLanes / width;
+  Lanes x[3][blocks];
+  std::memcpy(x, query, sizeof x);
+  for (std::uint32_t p = begin; p < end; ++p) {
+    double squared[kSearchLanes];
+    for (int block = 0; block < blocks; ++block) {
+      const Lanes dx = x[0][block] - rows[0][p], dy = x[1][block] - rows[1][p], dz = x[2][block] - rows[2][p];
+      const Lanes distance = dx * dx + dy * dy + dz * dz;
+      std::memcpy(squared + block * width, &distance, sizeof distance);
+    }
+    const Eigen::Index row = input_row[p];
+    for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) {
+      hits.slots[lane][hits.count[lane]] = Neighbor{row, squared[lane]};
+      hits.count[lane] += squared[lane] <= squared_radius ? 1u : 0u;
+    }
+  }
+}
+
+struct SourceLeaves {
+  const double* const* rows;
+  const std::uint32_t* input_row;
+  const std::uint32_t* ranges;  // begin, end pairs
+  std::size_t count;
+};
+
+template <typename Lanes, typename LaneMask>
+[[gnu::always_inline]] inline void test_source_leaves(const double (&query)[3][kSearchLanes], const SourceLeaves& sources,
+                                                      double squared_radius, LaneHits& hits) {
+  const double* const rows[3] = {sources.rows[0], sources.rows[1], sources.rows[2]};
+  for (std::size_t s = 0; s < sources.count; ++s)
+    test_source_leaf<Lanes, LaneMask>(query, rows, sources.input_row, sources.ranges[2 * s], sources.ranges[2 * s + 1],
+                                      squared_radius, hits);
+}
+
+__attribute__((target("avx512f"))) void test_source_leaves_avx512(const double (&query)[3][kSearchLanes],
+                                                                  const SourceLeaves& sources, double squared_radius,
+                                                                  LaneHits& hits) {
+  test_source_leaves<Lanes8, LaneMask8>(query, sources, squared_radius, hits);
+}
+__attribute__((target("avx2"))) void test_source_leaves_avx2(const double (&query)[3][kSearchLanes],
+                                                             const SourceLeaves& sources, double squared_radius,
+                                                             LaneHits& hits) {
+  test_source_leaves<Lanes4, LaneMask4>(query, sources, squared_radius, hits);
+}
+void test_source_leaves_sse2(const double (&query)[3][kSearchLanes], const SourceLeaves& sources, double squared_radius,
+                             LaneHits& hits) {
+  test_source_leaves<Lanes2, LaneMask2>(query, sources, squared_radius, hits);
+}
+
+}  // namespace
+
+LeafRadiusSearch::LeafRadiusSearch(const Points& points) {
+  const auto count = static_cast<std::uint32_t>(points.rows());
+  input_row_.resize(count);
+  for (std::uint32_t i = 0; i < count; ++i) input_row_[i] = i;
+  coordinate_stride_ = count + kSearchLanes;
+  coordinate_rows_ = std::make_unique_for_overwrite<double[]>(3 * coordinate_stride_);
+  for (int axis = 0; axis < 3; ++axis) std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kSearchLanes, 0.0);
+  if (count == 0) return;
+  std::unordered_map<std::uint32_t, std::uint32_t> memo;
+  nodes_.resize(subtree_nodes(count, memo));
+  // Preorder: a node, its left subtree, its right subtree. Built by index, so halves may run at once.
+  const auto node_count = [&](std::uint32_t n) { return n <= kSearchLanes ? 1u : memo.at(n); };
+  const auto build_at = [&](const auto& self, std::int32_t index, std::uint32_t begin, std::uint32_t end) -> void {
+    Node& node = nodes_[index];
+    node.begin = begin;
+    node.end = end;
+    const std::uint32_t size = end - begin;
+    Eigen::Vector3d lo = points.row(input_row_[begin]).transpose(), hi = lo;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      lo = lo.cwiseMin(points.row(input_row_[i]).transpose());
+      hi = hi.cwiseMax(points.row(input_row_[i]).transpose());
+    }
+    node.box_min = lo;
+    node.box_max = hi;
+    if (size <= kSearchLanes) {
+      for (std::uint32_t i = begin; i < end; ++i)
+        for (int axis = 0; axis < 3; ++axis) coordinate_rows_[axis * coordinate_stride_ + i] = points(input_row_[i], axis);
+      return;
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    const std::uint32_t middle = begin + size / 2;
+    // Ties broken by input row, so the tree depends on the set and order only.
+    std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
+                     [&](std::uint32_t a, std::uint32_t b) {
+                       const double pa = points(a, axis), pb = points(b, axis);
+                       return pa < pb || (pa == pb && a < b);
+                     });
+    node.left = index + 1;
+    node.right = node.left + static_cast<std::int32_t>(node_count(size / 2));
+    const std::int32_t left = node.left, right = node.right;
+    if (size > kParallelBuildPoints)
+      tbb::parallel_invoke([&] { self(self, left, begin, middle); }, [&] { self(self, right, middle, end); });
+    else {
+      self(self, left, begin, middle);
+      self(self, right, middle, end);
+    }
+  };
+  build_at(build_at, 0, 0, count);
+  for (std::int32_t index = 0; index < static_cast<std::int32_t>(nodes_.size()); ++index)
+    if (nodes_[index].left < 0) leaves_.push_back(index);
+}
+
+std::span<const std::uint32_t> LeafRadiusSearch::leaf_rows(std::size_t leaf) const {
+  const Node& node = nodes_[leaves_[leaf]];
+  return {input_row_.data() + node.begin, node.end - node.begin};
+}
+
+void LeafRadiusSearch::collect(std::int32_t index, const Node& query, double squared_radius,
+                               std::vector<std::uint32_t>& sources) const {
+  const Node& node = nodes_[index];
+  if (squared_box_gap(query.box_min, query.box_max, node.box_min, node.box_max) > squared_radius) return;
+  if (node.left < 0) {
+    sources.push_back(node.begin);
+    sources.push_back(node.end);
+    return;
+  }
+  collect(node.left, query, squared_radius, sources);
+  collect(node.right, query, squared_radius, sources);
+}
+
+void LeafRadiusSearch::within_radius(std::size_t leaf, double radius, std::array<std::vector<Neighbor>, kSearchLanes>& found,
+                                     SimdWidth width) const {
+  const Node& query = nodes_[leaves_[leaf]];
+  const double squared_radius = radius * radius;
+  thread_local std::vector<std::uint32_t> ranges;
+  ranges.clear();
+  // The box gap is a lower bound on every pair's distance (each coordinate difference is at
+  // least the gap, and rounding is monotone), so no leaf with a hit is left out.
+  collect(0, query, squared_radius, ranges);
+  std::uint32_t candidates = 0;
+  for (std::size_t s = 0; s < ranges.size(); s += 2) candidates += ranges[s + 1] - ranges[s];
+  double query_x[3][kSearchLanes];
+  for (int axis = 0; axis < 3; ++axis) std::memcpy(query_x[axis], coordinate_row(axis) + query.begin, sizeof query_x[axis]);
+  LaneHits hits{};
+  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) {
+    found[lane].resize(candidates + 1);  // + 1: the slot a last miss is written to
+    hits.slots[lane] = found[lane].data();
+  }
+  const double* const rows[3] = {coordinate_row(0), coordinate_row(1), coordinate_row(2)};
+  const SourceLeaves sources{rows, input_row_.data(), ranges.data(), ranges.size() / 2};
+  switch (width) {
+    case SimdWidth::Avx512: test_source_leaves_avx512(query_x, sources, squared_radius, hits); break;
+    case SimdWidth::Avx2: test_source_leaves_avx2(query_x, sources, squared_radius, hits); break;
+    case SimdWidth::Sse2: test_source_leaves_sse2(query_x, sources, squared_radius, hits); break;
+  }
+  const std::uint32_t used = query.end - query.begin;
+  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) found[lane].resize(lane < used ? hits.count[lane] : 0);
+}
+
+}  // namespace vcm::detail
