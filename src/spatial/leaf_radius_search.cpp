@@ -7,37 +7,17 @@
 // against all 16 queries in SIMD lanes, and each hit is appended without a branch.
 #include "spatial/leaf_radius_search.h"
 
+#include "spatial/median_split.h"
+
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cstring>
+#include <tuple>
 #include <unordered_map>
 
 namespace vcm::detail {
 namespace {
-
-// Subtrees with more points than this are built in parallel with their sibling.
-constexpr std::uint32_t kParallelBuildPoints = 32768;
-
-// Nodes of the subtree over `count` points (halved until a leaf): the tree's shape depends on the
-// count alone, so every node's index is known before it is built, in parallel.
-std::uint32_t subtree_nodes(std::uint32_t count, std::unordered_map<std::uint32_t, std::uint32_t>& memo) {
-  if (count <= kSearchLanes) return 1;
-  if (const auto found = memo.find(count); found != memo.end()) return found->second;
-  const std::uint32_t nodes = 1 + subtree_nodes(count / 2, memo) + subtree_nodes(count - count / 2, memo);
-  memo.emplace(count, nodes);
-  return nodes;
-}
-
-double squared_box_gap(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
-                       const Eigen::Vector3d& b_hi) {
-  double total = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double gap = std::max({b_lo[k] - a_hi[k], a_lo[k] - b_hi[k], 0.0});
-    total += gap * gap;
-  }
-  return total;
-}
 
 // The found points of each lane, appended without a branch: every candidate is written at its
 // lane's next slot, which advances only for a hit (the slots are sized for every candidate).
@@ -114,35 +94,21 @@ LeafRadiusSearch::LeafRadiusSearch(const Points& points) {
   for (int axis = 0; axis < 3; ++axis) std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kSearchLanes, 0.0);
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
-  nodes_.resize(subtree_nodes(count, memo));
-  // Preorder: a node, its left subtree, its right subtree. Built by index, so halves may run at once.
+  nodes_.resize(subtree_nodes(count, kSearchLanes, memo));
+  // Preorder: a node, its left subtree, its right subtree (median_split.h), halves built at once.
   const auto node_count = [&](std::uint32_t n) { return n <= kSearchLanes ? 1u : memo.at(n); };
   const auto build_at = [&](const auto& self, std::int32_t index, std::uint32_t begin, std::uint32_t end) -> void {
     Node& node = nodes_[index];
     node.begin = begin;
     node.end = end;
     const std::uint32_t size = end - begin;
-    Eigen::Vector3d lo = points.row(input_row_[begin]).transpose(), hi = lo;
-    for (std::uint32_t i = begin; i < end; ++i) {
-      lo = lo.cwiseMin(points.row(input_row_[i]).transpose());
-      hi = hi.cwiseMax(points.row(input_row_[i]).transpose());
-    }
-    node.box_min = lo;
-    node.box_max = hi;
+    std::tie(node.box_min, node.box_max) = bounding_box(points, input_row_, begin, end);
     if (size <= kSearchLanes) {
       for (std::uint32_t i = begin; i < end; ++i)
         for (int axis = 0; axis < 3; ++axis) coordinate_rows_[axis * coordinate_stride_ + i] = points(input_row_[i], axis);
       return;
     }
-    int axis = 0;
-    (hi - lo).maxCoeff(&axis);
-    const std::uint32_t middle = begin + size / 2;
-    // Ties broken by input row, so the tree depends on the set and order only.
-    std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
-                     [&](std::uint32_t a, std::uint32_t b) {
-                       const double pa = points(a, axis), pb = points(b, axis);
-                       return pa < pb || (pa == pb && a < b);
-                     });
+    const std::uint32_t middle = split_at_median(points, input_row_, begin, end, node.box_min, node.box_max);
     node.left = index + 1;
     node.right = node.left + static_cast<std::int32_t>(node_count(size / 2));
     const std::int32_t left = node.left, right = node.right;

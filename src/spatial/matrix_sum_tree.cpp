@@ -3,6 +3,7 @@
 
 #include "common/parallel.h"
 #include "spatial/leaf_ball_sums.h"
+#include "spatial/median_split.h"
 
 #include <tbb/parallel_invoke.h>
 
@@ -23,17 +24,8 @@ void accumulate(PackedSymmetric& into, const PackedSymmetric& value, double weig
   for (int k = 0; k < 6; ++k) into[k] += weight * value[k];
 }
 
-// The smallest and the largest distance between a point of box a and a point of box b, squared.
-double squared_box_gap(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
-                       const Eigen::Vector3d& b_hi) {
-  double total = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const double gap = std::max({b_lo[k] - a_hi[k], a_lo[k] - b_hi[k], 0.0});
-    total += gap * gap;
-  }
-  return total;
-}
-
+// The largest distance between a point of box a and a point of box b, squared (the smallest:
+// squared_box_gap, median_split.h).
 double squared_box_span(const Eigen::Vector3d& a_lo, const Eigen::Vector3d& a_hi, const Eigen::Vector3d& b_lo,
                         const Eigen::Vector3d& b_hi) {
   double total = 0.0;
@@ -58,19 +50,6 @@ Covariance unpack(const PackedSymmetric& s) {
 
 namespace {
 
-// Nodes of the subtree over `count` points: a leaf, or a node and the subtrees of ⌊count/2⌋ and
-// ⌈count/2⌉ points. Each level has at most two distinct sizes, so the memo stays tiny.
-std::uint32_t subtree_nodes(std::uint32_t count, std::unordered_map<std::uint32_t, std::uint32_t>& memo) {
-  if (count <= kLeafSize) return 1;
-  if (const auto found = memo.find(count); found != memo.end()) return found->second;
-  const std::uint32_t nodes = 1 + subtree_nodes(count / 2, memo) + subtree_nodes(count - count / 2, memo);
-  memo.emplace(count, nodes);
-  return nodes;
-}
-
-// Subtrees with more points than this are built in parallel with their sibling.
-constexpr std::uint32_t kParallelBuildPoints = 32768;
-
 }  // namespace
 
 MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrices) {
@@ -80,7 +59,7 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
   matrices_.resize(count);
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
-  nodes_.resize(subtree_nodes(count, memo));
+  nodes_.resize(subtree_nodes(count, kLeafSize, memo));
   // Each node's index follows from the sizes alone (preorder: left child next, then the right
   // subtree), so the two halves can be built at once and the tree is the same for any threads.
   // The positions again, one row per axis, for the kernel's lanes (padded: see leaf_ball_sums.h).
@@ -117,20 +96,8 @@ void MatrixSumTree::build(const Points& points, const CovarianceList& matrices,
     for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (position(i) - node.center).norm());
     return;
   }
-  Eigen::Vector3d lo = points.row(input_row_[begin]).transpose(), hi = lo;
-  for (std::uint32_t i = begin; i < end; ++i) {
-    lo = lo.cwiseMin(points.row(input_row_[i]).transpose());
-    hi = hi.cwiseMax(points.row(input_row_[i]).transpose());
-  }
-  int axis = 0;
-  (hi - lo).maxCoeff(&axis);
-  const std::uint32_t middle = begin + size / 2;
-  // Ties broken by input row, so the tree depends on the set and order only.
-  std::nth_element(input_row_.begin() + begin, input_row_.begin() + middle, input_row_.begin() + end,
-                   [&](std::uint32_t a, std::uint32_t b) {
-                     const double pa = points(a, axis), pb = points(b, axis);
-                     return pa < pb || (pa == pb && a < b);
-                   });
+  const auto [lo, hi] = bounding_box(points, input_row_, begin, end);
+  const std::uint32_t middle = split_at_median(points, input_row_, begin, end, lo, hi);
   node.left = index + 1;
   node.right = node.left + static_cast<std::int32_t>(node_count(size / 2));
   if (size > kParallelBuildPoints) {
