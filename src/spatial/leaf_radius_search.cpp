@@ -155,11 +155,11 @@ void LeafRadiusSearch::within_radius(std::size_t leaf, double radius, std::array
   for (std::size_t s = 0; s < ranges.size(); s += 2) candidates += ranges[s + 1] - ranges[s];
   double query_x[3][kSearchLanes];
   for (int axis = 0; axis < 3; ++axis) std::memcpy(query_x[axis], coordinate_row(axis) + query.begin, sizeof query_x[axis]);
+  // Each lane's slots: one per candidate (scratch, not initialised), copied out at the end.
+  thread_local std::vector<Neighbor> slots;
+  if (slots.size() < kSearchLanes * std::size_t{candidates}) slots.resize(2 * kSearchLanes * std::size_t{candidates});
   LaneHits hits{};
-  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) {
-    found[lane].resize(candidates + 1);  // + 1: the slot a last miss is written to
-    hits.slots[lane] = found[lane].data();
-  }
+  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) hits.slots[lane] = slots.data() + lane * std::size_t{candidates};
   const double* const rows[3] = {coordinate_row(0), coordinate_row(1), coordinate_row(2)};
   const SourceLeaves sources{rows, input_row_.data(), ranges.data(), ranges.size() / 2};
   switch (width) {
@@ -168,7 +168,8 @@ void LeafRadiusSearch::within_radius(std::size_t leaf, double radius, std::array
     case SimdWidth::Sse2: test_source_leaves_sse2(query_x, sources, squared_radius, hits); break;
   }
   const std::uint32_t used = query.end - query.begin;
-  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) found[lane].resize(lane < used ? hits.count[lane] : 0);
+  for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane)
+    found[lane].assign(hits.slots[lane], hits.slots[lane] + (lane < used ? hits.count[lane] : 0));
 }
 
 }  // namespace vcm::detail
