@@ -48,10 +48,6 @@ Covariance unpack(const PackedSymmetric& s) {
   return m;
 }
 
-namespace {
-
-}  // namespace
-
 MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrices) {
   const auto count = static_cast<std::uint32_t>(points.rows());
   input_row_.resize(count);
@@ -60,14 +56,14 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
   nodes_.resize(subtree_nodes(count, kLeafSize, memo));
-  // Each node's index follows from the sizes alone (preorder: left child next, then the right
-  // subtree), so the two halves can be built at once and the tree is the same for any threads.
-  // The positions again, one row per axis, for the kernel's lanes (padded: see leaf_ball_sums.h).
-  // Not zeroed first (the leaves write every point, in parallel): only the padding is.
+  // The points, one row per axis, for the kernel's lanes (padded: see leaf_ball_sums.h). Not
+  // zeroed first (the leaves write every point, in parallel): only the padding is.
   coordinate_stride_ = count + kLeafLanes;
   coordinate_rows_ = std::make_unique_for_overwrite<double[]>(3 * coordinate_stride_);
   for (int axis = 0; axis < 3; ++axis)
     std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kLeafLanes, 0.0);
+  // Each node's index follows from the sizes alone (preorder: left child next, then the right
+  // subtree), so the two halves can be built at once and the tree is the same for any threads.
   build(points, matrices, memo, 0, 0, count);
 }
 
