@@ -89,9 +89,7 @@ LeafRadiusSearch::LeafRadiusSearch(const Points& points) {
   const auto count = static_cast<std::uint32_t>(points.rows());
   input_row_.resize(count);
   for (std::uint32_t i = 0; i < count; ++i) input_row_[i] = i;
-  coordinate_stride_ = count + kSearchLanes;
-  coordinate_rows_ = std::make_unique_for_overwrite<double[]>(3 * coordinate_stride_);
-  for (int axis = 0; axis < 3; ++axis) std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kSearchLanes, 0.0);
+  coordinates_ = CoordinateRows(count, kSearchLanes);  // a leaf's lanes are read from its first point
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
   nodes_.resize(subtree_nodes(count, kSearchLanes, memo));
@@ -105,7 +103,7 @@ LeafRadiusSearch::LeafRadiusSearch(const Points& points) {
     std::tie(node.box_min, node.box_max) = bounding_box(points, input_row_, begin, end);
     if (size <= kSearchLanes) {
       for (std::uint32_t i = begin; i < end; ++i)
-        for (int axis = 0; axis < 3; ++axis) coordinate_rows_[axis * coordinate_stride_ + i] = points(input_row_[i], axis);
+        coordinates_.set(i, points, input_row_[i]);
       return;
     }
     const std::uint32_t middle = split_at_median(points, input_row_, begin, end, node.box_min, node.box_max);
@@ -154,13 +152,13 @@ void LeafRadiusSearch::within_radius(std::size_t leaf, double radius, std::array
   std::uint32_t candidates = 0;
   for (std::size_t s = 0; s < ranges.size(); s += 2) candidates += ranges[s + 1] - ranges[s];
   double query_x[3][kSearchLanes];
-  for (int axis = 0; axis < 3; ++axis) std::memcpy(query_x[axis], coordinate_row(axis) + query.begin, sizeof query_x[axis]);
+  for (int axis = 0; axis < 3; ++axis) std::memcpy(query_x[axis], coordinates_.row(axis) + query.begin, sizeof query_x[axis]);
   // Each lane's slots: one per candidate (scratch, not initialised), copied out at the end.
   thread_local std::vector<Neighbor> slots;
   if (slots.size() < kSearchLanes * std::size_t{candidates}) slots.resize(2 * kSearchLanes * std::size_t{candidates});
   LaneHits hits{};
   for (std::uint32_t lane = 0; lane < kSearchLanes; ++lane) hits.slots[lane] = slots.data() + lane * std::size_t{candidates};
-  const double* const rows[3] = {coordinate_row(0), coordinate_row(1), coordinate_row(2)};
+  const double* const rows[3] = {coordinates_.row(0), coordinates_.row(1), coordinates_.row(2)};
   const SourceLeaves sources{rows, input_row_.data(), ranges.data(), ranges.size() / 2};
   switch (width) {
     case SimdWidth::Avx512: test_source_leaves_avx512(query_x, sources, squared_radius, hits); break;

@@ -11,12 +11,12 @@
 #pragma once
 
 #include "common/simd.h"
+#include "spatial/coordinate_rows.h"
 #include "vcm/spatial/kd_tree.h"
 #include "vcm/types.h"
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <span>
 #include <vector>
 
@@ -45,16 +45,12 @@ class LeafRadiusSearch {
     std::uint32_t begin = 0, end = 0;    // range in tree order
     std::int32_t left = -1, right = -1;  // children, -1 for a leaf
   };
-  std::int32_t build(const Points& points, std::uint32_t begin, std::uint32_t end);
   void collect(std::int32_t node, const Node& query, double squared_radius, std::vector<std::uint32_t>& sources) const;
 
   std::vector<Node> nodes_;
   std::vector<std::int32_t> leaves_;      // leaf nodes, in tree order
   std::vector<std::uint32_t> input_row_;  // tree order → input row
-  // The points in tree order as an x, a y and a z row, each followed by kSearchLanes zeros.
-  std::unique_ptr<double[]> coordinate_rows_;
-  std::size_t coordinate_stride_ = 0;
-  [[nodiscard]] const double* coordinate_row(int axis) const { return coordinate_rows_.get() + axis * coordinate_stride_; }
+  CoordinateRows coordinates_;            // the points in tree order, for the lanes
 };
 
 }  // namespace vcm::detail

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
 #include <unordered_map>
 
 namespace vcm::detail {
@@ -56,12 +55,7 @@ MatrixSumTree::MatrixSumTree(const Points& points, const CovarianceList& matrice
   if (count == 0) return;
   std::unordered_map<std::uint32_t, std::uint32_t> memo;
   nodes_.resize(subtree_nodes(count, kLeafSize, memo));
-  // The points, one row per axis, for the kernel's lanes (padded: see leaf_ball_sums.h). Not
-  // zeroed first (the leaves write every point, in parallel): only the padding is.
-  coordinate_stride_ = count + kLeafLanes;
-  coordinate_rows_ = std::make_unique_for_overwrite<double[]>(3 * coordinate_stride_);
-  for (int axis = 0; axis < 3; ++axis)
-    std::fill_n(coordinate_rows_.get() + axis * coordinate_stride_ + count, kLeafLanes, 0.0);
+  coordinates_ = CoordinateRows(count, kLeafLanes);  // the kernel reads a leaf's lanes from any point
   // Each node's index follows from the sizes alone (preorder: left child next, then the right
   // subtree), so the two halves can be built at once and the tree is the same for any threads.
   build(points, matrices, memo, 0, 0, count);
@@ -79,17 +73,17 @@ void MatrixSumTree::build(const Points& points, const CovarianceList& matrices,
   if (size <= kLeafSize) {
     // A leaf: its points and matrices, permuted into tree order so leaves read contiguous memory.
     for (std::uint32_t i = begin; i < end; ++i) {
-      for (int axis = 0; axis < 3; ++axis) coordinate_rows_[axis * coordinate_stride_ + i] = points(input_row_[i], axis);
+      coordinates_.set(i, points, input_row_[i]);
       matrices_[i] = pack(matrices[input_row_[i]]);
     }
-    node.box_min = node.box_max = position(begin);
+    node.box_min = node.box_max = coordinates_.position(begin);
     for (std::uint32_t i = begin; i < end; ++i) {
-      node.box_min = node.box_min.cwiseMin(position(i));
-      node.box_max = node.box_max.cwiseMax(position(i));
+      node.box_min = node.box_min.cwiseMin(coordinates_.position(i));
+      node.box_max = node.box_max.cwiseMax(coordinates_.position(i));
       accumulate(node.sum, matrices_[i]);
     }
     node.center = 0.5 * (node.box_min + node.box_max);
-    for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (position(i) - node.center).norm());
+    for (std::uint32_t i = begin; i < end; ++i) node.reach = std::max(node.reach, (coordinates_.position(i) - node.center).norm());
     return;
   }
   const auto [lo, hi] = bounding_box(points, input_row_, begin, end);
@@ -131,11 +125,11 @@ struct MatrixSumTree::GroupSums {
 void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& sums) const {
   if (sums.ball) {  // every query of the leaf against every point, in SIMD lanes (leaf_ball_sums.h)
     LeafQueries queries{};
-    for (int axis = 0; axis < 3; ++axis) queries.coordinates[axis] = coordinate_row(axis) + query.begin;
+    for (int axis = 0; axis < 3; ++axis) queries.coordinates[axis] = coordinates_.row(axis) + query.begin;
     for (int k = 0; k < 6; ++k) queries.sums[k] = &sums.point_sum(query.begin, k);
     queries.count = query.end - query.begin;
     LeafSources sources{};
-    for (int axis = 0; axis < 3; ++axis) sources.coordinates[axis] = coordinate_row(axis) + source.begin;
+    for (int axis = 0; axis < 3; ++axis) sources.coordinates[axis] = coordinates_.row(axis) + source.begin;
     sources.matrices = matrices_.data() + source.begin;
     sources.count = source.end - source.begin;
     add_ball_sums(queries, sources, sums.squared_radius, sums.simd);
@@ -148,13 +142,13 @@ void MatrixSumTree::leaf_pair(const Node& query, const Node& source, GroupSums& 
   const double margin = 1e-13 * (sums.radius + source.reach + source.center.cwiseAbs().maxCoeff());
   const double outside = sums.radius + margin + source.reach;
   for (std::uint32_t q = query.begin; q < query.end; ++q) {
-    const Eigen::Vector3d x = position(q);
+    const Eigen::Vector3d x = coordinates_.position(q);
     if ((x - source.center).squaredNorm() > outside * outside) continue;
     PackedSymmetric total;  // a local copy stays in registers
     for (int k = 0; k < 6; ++k) total[k] = sums.point_sum(q, k);
     for (std::uint32_t p = source.begin; p < source.end; ++p) {
       // The hat's weight is 0 on the sphere |p − x| = r and beyond.
-      const double squared = (position(p) - x).squaredNorm();
+      const double squared = (coordinates_.position(p) - x).squaredNorm();
       accumulate(total, matrices_[p], std::max(0.0, 1.0 - std::sqrt(squared) / sums.radius));
     }
     for (int k = 0; k < 6; ++k) sums.point_sum(q, k) = total[k];

@@ -11,10 +11,10 @@
 // depend on the thread count.
 #pragma once
 
+#include "spatial/coordinate_rows.h"
 #include "vcm/types.h"
 
 #include <array>
-#include <memory>
 #include <unordered_map>
 #include <vector>
 
@@ -58,14 +58,7 @@ class MatrixSumTree {
   std::vector<Node> nodes_;                  // preorder: a subtree is a contiguous range
   std::vector<PackedSymmetric> matrices_;    // permuted into tree order
   std::vector<std::uint32_t> input_row_;     // tree order → input row
-  // The points in tree order, as an x row, a y row and a z row (the kernel's lanes), each followed
-  // by kLeafLanes zeros.
-  std::unique_ptr<double[]> coordinate_rows_;
-  std::size_t coordinate_stride_ = 0;
-  [[nodiscard]] const double* coordinate_row(int axis) const { return coordinate_rows_.get() + axis * coordinate_stride_; }
-  [[nodiscard]] Eigen::Vector3d position(std::uint32_t i) const {
-    return {coordinate_rows_[i], coordinate_rows_[coordinate_stride_ + i], coordinate_rows_[2 * coordinate_stride_ + i]};
-  }
+  CoordinateRows coordinates_;               // the points in tree order, for the kernel's lanes
 };
 
 }  // namespace vcm::detail
