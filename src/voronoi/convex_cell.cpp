@@ -66,18 +66,19 @@ bool ConvexCell::coincides_with_a_face(const Eigen::Vector3d& unit_normal, doubl
 }
 
 std::uint32_t ConvexCell::crossing(std::uint32_t a, std::uint32_t b) {
-  const std::uint32_t low = std::min(a, b), high = std::max(a, b);
-  for (std::size_t k = 0; k < crossings_.size(); k += 3) {
-    if (crossings_[k] == low && crossings_[k + 1] == high) return crossings_[k + 2];
-  }
+  // Exactly one end is strictly beyond the plane; its few crossings (one per edge, about three)
+  // are chained from it, so a lookup reads those, not every crossing of the cut.
+  const std::uint32_t outside = distances_[a] > 0.0 ? a : b, inside = a ^ b ^ outside;
+  for (std::uint32_t k = first_crossing_[outside]; k != kNone; k = crossings_[k].next)
+    if (crossings_[k].inside == inside) return crossings_[k].vertex;
   // Computed from the lower index, so both faces of the edge get the same point. One end is
   // strictly inside and the other strictly outside the tolerance band: the fraction is in (0, 1).
+  const std::uint32_t low = std::min(a, b), high = std::max(a, b);
   const double d_low = distances_[low], d_high = distances_[high];
   const auto index = static_cast<std::uint32_t>(next_vertices_.size());
   next_vertices_.push_back(vertices_[low] + (d_low / (d_low - d_high)) * (vertices_[high] - vertices_[low]));
-  crossings_.push_back(low);
-  crossings_.push_back(high);
-  crossings_.push_back(index);
+  crossings_.push_back({inside, index, first_crossing_[outside]});
+  first_crossing_[outside] = static_cast<std::uint32_t>(crossings_.size() - 1);
   cut_.push_back(index);
   return index;
 }
@@ -151,6 +152,7 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
   next_faces_.clear();
   next_loops_.clear();
   crossings_.clear();
+  first_crossing_.assign(vertex_count, kNone);
   for (const CellFace& face : faces_) {
     const std::uint32_t* loop = loops_.data() + face.first;
     bool any_strictly_inside = false;

@@ -72,7 +72,13 @@ class ConvexCell {
   std::vector<Eigen::Vector3d> next_vertices_;
   std::vector<CellFace> next_faces_;
   std::vector<std::uint32_t> next_loops_;
-  std::vector<std::uint32_t> crossings_;  // triples: lower old index, higher old index, new index
+  struct Crossing {
+    std::uint32_t inside;  // the edge's end inside the plane (old index)
+    std::uint32_t vertex;  // the new vertex on the edge (new index)
+    std::uint32_t next;    // the next crossing of the same outside end, or none
+  };
+  std::vector<Crossing> crossings_;
+  std::vector<std::uint32_t> first_crossing_;  // old index of an outside end → its first crossing
   std::vector<std::uint32_t> cut_;        // new indices of the vertices on the plane
   std::vector<std::pair<double, std::uint32_t>> by_angle_;  // cut_ by angle about the new face's centroid
 };
