@@ -2,8 +2,8 @@
 //
 // In: a direction (x, y) of the plane. Out: a number that increases strictly with atan2(y, x) on
 // (−π, π], without trigonometry: sorting or binning directions by it is sorting or binning them
-// by angle. Used to order a clipped cell's new face (convex_cell.cpp) and to bin the directions
-// of the open-border test (features.cpp).
+// by angle. Used to order a clipped cell's new face (convex_cell.cpp); the open-border test
+// (features.cpp) bins directions by the same t, from comparisons.
 #pragma once
 
 #include <cmath>

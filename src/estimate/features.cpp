@@ -2,7 +2,6 @@
 #include "vcm/estimate/features.h"
 
 #include "common/parallel.h"
-#include "common/pseudo_angle.h"
 #include "spatial/leaf_radius_search.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -65,14 +64,31 @@ constexpr int kBorderNeighbors = 64;
 // their order in `found`.
 void keep_nearest(int count, std::vector<Neighbor>& found) {
   if (static_cast<int>(found.size()) <= count) return;
-  // The count-th smallest distance (a selection on plain doubles), then a pass that keeps the
-  // samples closer than it and, of those exactly at it, the ones with the smallest rows.
+  // The count-th smallest distance: the squared distances are binned by a monotone map (a sample
+  // in a lower bin is strictly nearer), the bin holding the count-th found from the counts, and
+  // the selection runs on that bin alone (on a surface d² is about uniform: ~2 samples a bin,
+  // against ~100 for a selection over all of them).
+  constexpr int kBins = 64;
+  double farthest = 0.0;
+  for (const Neighbor& neighbor : found) farthest = std::max(farthest, neighbor.squared_distance);
+  const double scale = farthest > 0.0 ? kBins / farthest : 0.0;
+  const auto bin_of = [&](double squared_distance) {
+    return std::min(kBins - 1, static_cast<int>(squared_distance * scale));
+  };
+  std::array<int, kBins> in_bin{};
+  for (const Neighbor& neighbor : found) ++in_bin[static_cast<std::size_t>(bin_of(neighbor.squared_distance))];
+  int bin = 0, nearer_bins = 0;  // samples in the bins below `bin`
+  while (nearer_bins + in_bin[static_cast<std::size_t>(bin)] < count) nearer_bins += in_bin[static_cast<std::size_t>(bin++)];
   thread_local std::vector<double> distances;
   distances.clear();
-  for (const Neighbor& neighbor : found) distances.push_back(neighbor.squared_distance);
-  std::nth_element(distances.begin(), distances.begin() + (count - 1), distances.end());
-  const double last = distances[static_cast<std::size_t>(count - 1)];
-  const auto closer = std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
+  for (const Neighbor& neighbor : found)
+    if (bin_of(neighbor.squared_distance) == bin) distances.push_back(neighbor.squared_distance);
+  const int rank_in_bin = count - nearer_bins - 1;
+  std::nth_element(distances.begin(), distances.begin() + rank_in_bin, distances.end());
+  const double last = distances[static_cast<std::size_t>(rank_in_bin)];
+  // Then a pass that keeps the samples closer than it and, of those exactly at it, the ones with
+  // the smallest rows.
+  const auto closer = nearer_bins + std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
   Eigen::Index last_row = std::numeric_limits<Eigen::Index>::max();  // every tie kept: the usual case
   if (std::count(distances.begin(), distances.end(), last) > count - closer) {
     thread_local std::vector<Eigen::Index> tied;
@@ -112,14 +128,23 @@ void nearest_within(const detail::LeafRadiusSearch& search, std::size_t leaf, in
   if (farthest > 0.0) guess = 1.12 * std::sqrt(farthest);
 }
 
-// Directions in the tangent plane are binned by their pseudo-angle (common/pseudo_angle.h) taken
+// Directions in the tangent plane are binned by their pseudo-angle t (common/pseudo_angle.h) taken
 // in [0, 4): t increases with the angle from 0 to 2π, 1 per quadrant, without trigonometry.
 // kAngleBins equal bins of t; bin k spans the angles [bin_start(k), bin_start(k + 1)).
 constexpr int kAngleBins = 16;
 
-double full_turn_pseudo_angle(double a, double b) {
-  const double t = detail::pseudo_angle(b, a);  // in [−2, 2], atan2's cut at π
-  return t < 0.0 ? t + 4.0 : t;
+// The bin of direction (a, b), int(4 t) for its pseudo-angle t in [0, 4), by comparisons instead
+// of pseudo_angle's division: with s = |a| + |b|, t = 1 − a/s where b ≥ 0, so 4t ≥ k ⇔ 4a ≤ (4 − k) s,
+// and t = 3 + a/s where b < 0, so 4t ≥ k ⇔ 4a ≥ (k − 12) s. Each bin boundary is then decided
+// to within a rounding of the exact angle's, which empty_angle_bound's margin covers.
+int angle_bin(double a, double b) {
+  static_assert(kAngleBins == 16, "the comparisons below are those of 4 bins a quadrant");
+  const double s = std::abs(a) + std::abs(b), a4 = 4.0 * a;
+  if (b >= 0.0)
+    return (a4 <= 3.0 * s) + (a4 <= 2.0 * s) + (a4 <= s) + (a4 <= 0.0) + (a4 <= -s) + (a4 <= -2.0 * s) +
+           (a4 <= -3.0 * s) + (a4 <= -4.0 * s);
+  return 8 + (a4 >= -3.0 * s) + (a4 >= -2.0 * s) + (a4 >= -s) + (a4 >= 0.0) + (a4 >= s) + (a4 >= 2.0 * s) +
+         (a4 >= 3.0 * s);
 }
 
 // The angle (radians) where bin k starts: within a quadrant t = tan φ / (1 + tan φ).
@@ -132,7 +157,7 @@ double bin_start(int k) {
 // An upper bound on the largest empty angle, from which bins hold a direction: the gap between
 // two directions in consecutive occupied bins i, j cannot exceed the angle from the start of bin i
 // to the end of bin j. 2π when fewer than two bins are occupied.
-double empty_angle_bound(const std::array<bool, kAngleBins>& occupied) {
+double empty_angle_bound(std::uint32_t occupied) {
   static const std::array<double, kAngleBins + 1> starts = [] {
     std::array<double, kAngleBins + 1> all{};
     for (int k = 0; k <= kAngleBins; ++k) all[k] = bin_start(k);
@@ -141,7 +166,7 @@ double empty_angle_bound(const std::array<bool, kAngleBins>& occupied) {
   int first = -1, previous = -1;
   double bound = 0.0;
   for (int k = 0; k < kAngleBins; ++k) {
-    if (!occupied[k]) continue;
+    if ((occupied >> k & 1u) == 0) continue;
     if (previous >= 0) bound = std::max(bound, starts[k + 1] - starts[previous]);
     if (first < 0) first = k;
     previous = k;
@@ -152,25 +177,30 @@ double empty_angle_bound(const std::array<bool, kAngleBins>& occupied) {
 
 // Whether the directions to p's neighbours, projected on the plane orthogonal to `normal`, leave
 // an empty angle of at least `gap` around p (always when fewer than 3 directions are left).
-bool has_empty_angle(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vector3d& normal, double gap,
-                     std::vector<Eigen::Vector2d>& directions) {
+bool has_empty_angle(const std::vector<Eigen::Vector3d>& offsets, const Eigen::Vector3d& normal, double gap) {
   const Eigen::Vector3d u = normal.unitOrthogonal(), v = normal.cross(u);
-  directions.clear();
-  std::array<bool, kAngleBins> occupied{};
+  // p itself, a duplicate, or a sample on the normal gives no direction.
+  const auto has_direction = [](const Eigen::Vector3d& offset, double a, double b) {
+    return a * a + b * b > 1e-24 * std::max(1.0, offset.squaredNorm());
+  };
+  std::uint32_t occupied = 0;  // bit k: bin k holds a direction
+  int direction_count = 0;
   for (const Eigen::Vector3d& offset : offsets) {
     const double a = offset.dot(u), b = offset.dot(v);
-    // p itself, a duplicate, or a sample on the normal.
-    if (a * a + b * b <= 1e-24 * std::max(1.0, offset.squaredNorm())) continue;
-    directions.emplace_back(a, b);
-    occupied[std::min(kAngleBins - 1, static_cast<int>(full_turn_pseudo_angle(a, b) * (kAngleBins / 4)))] = true;
+    const bool counted = has_direction(offset, a, b);
+    direction_count += counted;
+    occupied |= static_cast<std::uint32_t>(counted) << angle_bin(a, b);
   }
-  if (directions.size() < 3) return true;
+  if (direction_count < 3) return true;
   // Most samples are surrounded: the bound settles them without sorting. The margin covers the
   // rounding of the bins' edges, so the bound decides only where the exact angles would agree.
   if (empty_angle_bound(occupied) < gap - 1e-9) return false;
   thread_local std::vector<double> angles;
   angles.clear();
-  for (const Eigen::Vector2d& direction : directions) angles.push_back(std::atan2(direction[1], direction[0]));
+  for (const Eigen::Vector3d& offset : offsets) {
+    const double a = offset.dot(u), b = offset.dot(v);
+    if (has_direction(offset, a, b)) angles.push_back(std::atan2(b, a));
+  }
   std::sort(angles.begin(), angles.end());
   double largest = angles.front() + 2.0 * kPi - angles.back();
   for (std::size_t k = 1; k < angles.size(); ++k) largest = std::max(largest, angles[k] - angles[k - 1]);
@@ -246,7 +276,6 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
       search.leaf_count(), options.threads, nullptr,
       [&](std::size_t leaf) {
         thread_local std::array<std::vector<Neighbor>, detail::kSearchLanes> found;
-        thread_local std::vector<Eigen::Vector2d> directions;
         thread_local std::vector<Eigen::Vector3d> offsets;  // q − p for the neighbours q (p included)
         thread_local double reach_guess = 0.0;
         nearest_within(search, leaf, kBorderNeighbors, convolution_radius, reach_guess, found);
@@ -257,7 +286,7 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
           const Eigen::Vector3d p = points.row(i).transpose();
           for (const Neighbor& neighbor : found[q]) offsets.push_back(points.row(neighbor.index).transpose() - p);
           const Eigen::Vector3d normal = fitted_normal(offsets, analysis.normals.row(i).transpose());
-          result.border_samples[i] = has_empty_angle(offsets, normal, options.border_gap, directions) ? 1 : 0;
+          result.border_samples[i] = has_empty_angle(offsets, normal, options.border_gap) ? 1 : 0;
         }
       },
       16);
