@@ -10,6 +10,7 @@
 
 #include "common/parallel.h"
 #include "common/validate.h"
+#include "spatial/nearest_other_distances.h"
 #include "vcm/spatial/kd_tree.h"
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -143,19 +144,7 @@ std::vector<std::pair<Kernel::Point_3, Eigen::Index>> perturbed_sites(const Poin
   const std::size_t site_count = representatives.size();
   Points sites(static_cast<Eigen::Index>(site_count), 3);
   for (std::size_t k = 0; k < site_count; ++k) sites.row(static_cast<Eigen::Index>(k)) = points.row(representatives[k]);
-  std::vector<double> nearest_distance(site_count, 0.0);
-  if (site_count > 1) {
-    const KdTree tree(sites);
-    tbb::enumerable_thread_specific<std::vector<Neighbor>> scratch;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, site_count, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-      std::vector<Neighbor>& found = scratch.local();
-      for (std::size_t k = range.begin(); k != range.end(); ++k) {
-        tree.nearest(sites.row(static_cast<Eigen::Index>(k)).transpose(), 2, found);
-        for (const Neighbor& neighbor : found)
-          if (neighbor.index != static_cast<Eigen::Index>(k)) nearest_distance[k] = std::sqrt(neighbor.squared_distance);
-      }
-    });
-  }
+  const std::vector<double> nearest_distance = detail::nearest_other_distances(sites);
   const Eigen::RowVector3d centre =
       site_count > 0 ? Eigen::RowVector3d(0.5 * (sites.colwise().minCoeff() + sites.colwise().maxCoeff()))
                      : Eigen::RowVector3d::Zero();
