@@ -11,7 +11,6 @@
 #include "common/parallel.h"
 #include "common/validate.h"
 #include "spatial/nearest_other_distances.h"
-#include "vcm/spatial/kd_tree.h"
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
