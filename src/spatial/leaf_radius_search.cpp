@@ -127,6 +127,11 @@ std::span<const std::uint32_t> LeafRadiusSearch::leaf_rows(std::size_t leaf) con
   return {input_row_.data() + node.begin, node.end - node.begin};
 }
 
+double LeafRadiusSearch::leaf_diagonal(std::size_t leaf) const {
+  const Node& node = nodes_[leaves_[leaf]];
+  return (node.box_max - node.box_min).norm();
+}
+
 void LeafRadiusSearch::collect(std::int32_t index, const Node& query, double squared_radius,
                                std::vector<std::uint32_t>& sources) const {
   const Node& node = nodes_[index];

@@ -34,6 +34,9 @@ class LeafRadiusSearch {
   /// The input rows of a leaf's points (at most kSearchLanes).
   [[nodiscard]] std::span<const std::uint32_t> leaf_rows(std::size_t leaf) const;
 
+  /// The length of the diagonal of a leaf's bounding box (0 for a leaf of one point).
+  [[nodiscard]] double leaf_diagonal(std::size_t leaf) const;
+
   /// found[i] = every point p with |p − x_i|² ≤ radius² (as nanoflann computes it), x_i the i-th
   /// point of the leaf; the vectors are cleared first.
   void within_radius(std::size_t leaf, double radius, std::array<std::vector<Neighbor>, kSearchLanes>& found,

@@ -41,17 +41,12 @@ std::vector<double> nearest_other_distances(const Points& points) {
       // every point a candidate (and the search's scratch #P slots a lane).
       double reach = guess;
       if (!(reach > 0.0)) {
-        Eigen::RowVector3d low = points.row(rows[0]), high = low;
-        for (const std::uint32_t row : rows) {
-          low = low.cwiseMin(points.row(row));
-          high = high.cwiseMax(points.row(row));
-        }
-        const double diagonal = (high - low).norm();
+        const double diagonal = search.leaf_diagonal(leaf);
         reach = diagonal > 0.0 ? std::min(diagonal, largest_reach) : largest_reach;
       }
       for (;;) {
         search.within_radius(leaf, reach, found);
-        double farthest = 0.0;  // over the leaf.s points, of the distance to their nearest other point
+        double farthest = 0.0;  // over the leaf's points, of the distance to their nearest other point
         bool every_point_found_one = true;
         for (std::size_t q = 0; q < rows.size(); ++q) {
           double closest = std::numeric_limits<double>::infinity();
