@@ -189,9 +189,14 @@ void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const 
 // x0 = 1 + 2·distance/length; these choices keep it below ~1e-12 of the panel's value (ratio
 // 0.003: ρ ≈ 1333, ρ^−4 ≈ 3e-13; 0.02: ρ ≈ 200, ρ^−6 ≈ 2e-14; 0.1: ρ ≈ 42, ρ^−8 ≈ 1e-13). Short
 // panels far from the foot — the ends of the long cells of surface samples — are the most common.
+// The ratio is compared as products: the march is a chain of dependent steps, and a division
+// there costs its latency on every panel.
 int nodes_for(double length, double distance) {
-  const double ratio = length / distance;
-  return ratio <= 0.003 ? 2 : ratio <= 0.02 ? 3 : ratio <= 0.1 ? 4 : ratio <= 0.35 ? 6 : 8;
+  return length <= 0.003 * distance  ? 2
+         : length <= 0.02 * distance ? 3
+         : length <= 0.1 * distance  ? 4
+         : length <= 0.35 * distance ? 6
+                                     : 8;
 }
 
 // Splits an outside piece into panels graded away from t_near, the point of the piece closest to
@@ -199,14 +204,14 @@ int nodes_for(double length, double distance) {
 // integrand's complex singularities), so Gauss–Legendre converges geometrically on every panel.
 void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
                        double kappa, double t0, double t1, FaceSums& sums) {
-  const double d_norm = d.norm();
+  const double d_norm = d.norm(), inverse_d_norm = 1.0 / d_norm;
   const double t_closest = std::clamp(-y0.dot(d) / d.squaredNorm(), t0, t1);
   const auto march = [&](double from, double to) {
     const double direction = to > from ? 1.0 : -1.0;
     double start = from;
     while ((to - start) * direction > 0.0) {
       const double s_start = std::max((y0 + start * d).norm(), 1e-3 * k.radius);
-      const double step = s_start / d_norm;
+      const double step = s_start * inverse_d_norm;
       const double end = (to - start) * direction <= 1.5 * step ? to : start + direction * step;
       const double length = std::abs(end - start) * d_norm;
       const int node_count = nodes_for(length, s_start);

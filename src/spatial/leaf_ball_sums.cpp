@@ -4,7 +4,7 @@
 // every query ball) has about half of its point pairs inside. A test and a branch per pair was
 // mispredicted half of the time; settling queries first by the leaf's bounding sphere cost as
 // much again. Here every query of the leaf is tested against every point without branches, 8, 4
-// or 2 queries per instruction (a weight of 1 or +0; the matrices are finite, so +0 · m adds +0).
+// or 2 queries per instruction, each lane adding the point's matrix only where the point is inside.
 // The lanes are GCC vector extensions as wide as one register of the target (common/simd.h), so
 // the compiler need not decide whether to vectorize.
 #include "spatial/leaf_ball_sums.h"
@@ -25,15 +25,22 @@ template <typename Lanes, typename LaneMask>
   Lanes x[3][blocks], sum[6][blocks];
   for (int axis = 0; axis < 3; ++axis) std::memcpy(x[axis], queries.coordinates[axis], sizeof x[axis]);
   for (int k = 0; k < 6; ++k) std::memcpy(sum[k], queries.sums[k], sizeof sum[k]);
-  const LaneMask one = (LaneMask)(Lanes{} + 1.0);  // a vector cast keeps the bits
   const double *source_x = sources.coordinates[0], *source_y = sources.coordinates[1], *source_z = sources.coordinates[2];
   for (std::uint32_t p = 0; p < sources.count; ++p) {
     const PackedSymmetric& m = sources.matrices[p];
     for (int block = 0; block < blocks; ++block) {
       const Lanes dx = source_x[p] - x[0][block], dy = source_y[p] - x[1][block], dz = source_z[p] - x[2][block];
       const LaneMask inside = dx * dx + dy * dy + dz * dz <= squared_radius;  // all ones or zero
-      const Lanes weight = (Lanes)(inside & one);                             // 1.0 or +0.0
-      for (int k = 0; k < 6; ++k) sum[k][block] += weight * m[k];
+      for (int k = 0; k < 6; ++k) {
+        // The same sums either way (m[k] or nothing is added); the fastest form per width: a
+        // masked add with AVX-512 and a blend with AVX2 (16 queries against 16 points: 101 → 78 ns
+        // and 202 → 180 ns against multiplying by a 1.0/+0.0 weight), and the matrix entry's bits
+        // masked with SSE2, which has no blend (398 → 385 ns).
+        if constexpr (width >= 4)
+          sum[k][block] = inside ? sum[k][block] + m[k] : sum[k][block];
+        else
+          sum[k][block] += (Lanes)(inside & (LaneMask)(Lanes{} + m[k]));
+      }
     }
   }
   for (int k = 0; k < 6; ++k) std::memcpy(queries.sums[k], sum[k], queries.count * sizeof(double));
