@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 namespace vcm::cli {
 namespace {
@@ -22,8 +24,12 @@ struct EstimateCommand {
 };
 
 int run_estimate(const EstimateCommand& command) {
-  if (uses_any_dimension_path(command.any))
+  if (uses_any_dimension_path(command.any)) {
+    if (command.settings.normals_only)
+      throw std::invalid_argument("--normals-only applies to --method exact in 3D (the default), not to --method " +
+                                  command.any.method + " --dimension " + std::to_string(command.any.dimension));
     return run_estimate_any_dimension(command.input, command.output, command.settings, command.any);
+  }
   // Fail before the computation, not after it: the output must be .ply/.csv in a writable folder.
   check_cloud_output_path("--output", command.output);
   const auto start = std::chrono::steady_clock::now();
@@ -43,6 +49,12 @@ std::function<int()> add_estimate_command(CLI::App& app) {
   CLI::App* estimate = app.add_subcommand("estimate", "Normals, curvatures, sharp edges and corners of every point (paper §2–§7)");
   add_input_output_options(*estimate, command->input, command->output);
   add_estimate_options(*estimate, command->settings);
+  // Only here: `vcm segment` needs the features. The feature options have nothing to set then.
+  CLI::Option* normals_only = estimate->add_flag(
+      "--normals-only", command->settings.normals_only,
+      "Stop after the eigen-analysis: write x y z nx ny nz l1 l2 l3 edge_score only (no curvatures, edges, corners, borders)");
+  for (const char* feature_option : {"--threshold", "--min-angle", "--edges-only"})
+    normals_only->excludes(estimate->get_option(feature_option));
   add_any_dimension_options(*estimate, command->any);
   return [command] { return run_estimate(*command); };
 }

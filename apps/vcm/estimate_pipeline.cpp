@@ -61,19 +61,21 @@ CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points
   return compute_robust_vcm(points, offset_radius, options);
 }
 
-// The table of conventions.md: core fields, curvatures and features, then the optional raw V(p).
-// `points` and output.features are in input order; the stages' results are in spatial order, and
-// input row i takes their entry rank[i].
+// The table of conventions.md: core fields, curvatures and features (unless `curvatures` is null:
+// --normals-only), then the optional raw V(p). `points` and output.features are in input order;
+// the stages' results are in spatial order, and input row i takes their entry rank[i].
 void fill_table(const EstimateSettings& settings, const Points& points, const std::vector<std::uint32_t>& rank,
-                const CovarianceList& vcm, const Analysis& analysis, const Curvature& curvatures,
+                const CovarianceList& vcm, const Analysis& analysis, const Curvature* curvatures,
                 EstimateOutput& output) {
-  for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "l1", "l2", "l3", "edge_score", "k1", "k2", "d1x", "d1y",
-                           "d1z", "d2x", "d2y", "d2z", "mean_abs_curvature"})
-    output.columns.push_back({name});
-  output.columns.push_back({"edge", true});
-  for (const char* name : {"ex", "ey", "ez"}) output.columns.push_back({name});
-  output.columns.push_back({"corner", true});
-  output.columns.push_back({"boundary", true});
+  for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "l1", "l2", "l3", "edge_score"}) output.columns.push_back({name});
+  if (curvatures != nullptr) {
+    for (const char* name : {"k1", "k2", "d1x", "d1y", "d1z", "d2x", "d2y", "d2z", "mean_abs_curvature"})
+      output.columns.push_back({name});
+    output.columns.push_back({"edge", true});
+    for (const char* name : {"ex", "ey", "ez"}) output.columns.push_back({name});
+    output.columns.push_back({"corner", true});
+    output.columns.push_back({"boundary", true});
+  }
   const auto raw_column = static_cast<Eigen::Index>(output.columns.size());
   if (settings.raw_vcm)
     for (const char* name : {"vxx", "vxy", "vxz", "vyy", "vyz", "vzz"}) output.columns.push_back({name});
@@ -99,15 +101,17 @@ void fill_table(const EstimateSettings& settings, const Points& points, const st
   fill(analysis.normals, true);
   fill(analysis.eigenvalues, true);
   fill(analysis.edge_scores, true);
-  fill(curvatures.k1, true);
-  fill(curvatures.k2, true);
-  fill(curvatures.d1, true);
-  fill(curvatures.d2, true);
-  fill(curvatures.mean_abs_curvature, true);
-  fill(flags.edge, false);
-  fill(flags.edge_directions, false);
-  fill(flags.corner, false);
-  fill(flags.boundary, false);
+  if (curvatures != nullptr) {
+    fill(curvatures->k1, true);
+    fill(curvatures->k2, true);
+    fill(curvatures->d1, true);
+    fill(curvatures->d2, true);
+    fill(curvatures->mean_abs_curvature, true);
+    fill(flags.edge, false);
+    fill(flags.edge_directions, false);
+    fill(flags.corner, false);
+    fill(flags.boundary, false);
+  }
   assert(next_column == raw_column);
   if (settings.raw_vcm)
     tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16384), [&](const tbb::blocked_range<Eigen::Index>& rows) {
@@ -203,6 +207,10 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
                                              .progress = progress_printer("convolution")});
   const Analysis analysis = analyze(points, convolved, {.threads = settings.threads});
   std::fprintf(stderr, "[vcm] convolution and eigen-analysis done (%.2f s)\n", seconds_since(start));
+  if (settings.normals_only) {
+    fill_table(settings, input_points, rank, vcm, analysis, nullptr, output);
+    return output;
+  }
 
   // §7.2.1: T from the smallest external angle to detect, unless given.
   const double threshold =
@@ -233,7 +241,7 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   flags.edge_directions = flags.edge_directions(rank, Eigen::all).eval();
   flags.edge_scores = flags.edge_scores(rank).eval();
   flags.border_samples = flags.border_samples(rank).eval();
-  fill_table(settings, input_points, rank, vcm, analysis, curvatures, output);
+  fill_table(settings, input_points, rank, vcm, analysis, &curvatures, output);
   return output;
 }
 

@@ -1,7 +1,8 @@
 // apps/vcm/estimate_pipeline.h — the `vcm estimate` pipeline, shared by every subcommand that
 // starts from the per-point estimates (`estimate`, `segment`):
 //   points → V(p) (eq. 2.1) → convolution (eq. 2.2) → eigen-analysis (§6, §7.2)
-//          → curvatures (eq. 6.10) and features (§7) → one output row per input point.
+//          → curvatures (eq. 6.10) and features (§7) → one output row per input point
+// (with normals_only, the rows end after the eigen-analysis's fields: x … edge_score).
 // In: the parsed options and a cloud. Out: the output columns (conventions.md names, in order), a
 // #P by C table, and the radii and feature flags the later stages build on. Messages on stderr.
 #pragma once
@@ -32,6 +33,7 @@ struct EstimateSettings {
   double min_angle = 30.0;          //!< degrees; the default T = threshold_for_angle(30°)
   bool edges_only = false;
   bool raw_vcm = false;             //!< also write V(p) (vxx ... vzz)
+  bool normals_only = false;        //!< stop after the eigen-analysis: the columns x ... edge_score only
   bool ascii = false;               //!< ASCII PLY
 };
 

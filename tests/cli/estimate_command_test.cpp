@@ -178,7 +178,7 @@ TEST_F(EstimateCommand, UsageErrorsExitOne) {
   const RunResult help = run_vcm("estimate --help");
   EXPECT_EQ(help.exit_code, 0);
   for (const char* option : {"--offset-radius", "--convolution-radius", "--kernel", "--k", "--threads", "--raw-vcm", "--ascii",
-                             "--threshold", "--min-angle", "--edges-only"})
+                             "--threshold", "--min-angle", "--edges-only", "--normals-only"})
     EXPECT_NE(help.output.find(option), std::string::npos) << option;
   EXPECT_NE(help.output.find("=30"), std::string::npos) << "--min-angle prints its default";
 }
@@ -293,3 +293,32 @@ TEST_F(EstimateCommand, RobustOptionResistsOutliers) {
 }
 
 }  // namespace
+
+// --normals-only stops after the eigen-analysis: the core columns (and V(p) with --raw-vcm), with
+// the same values as the full run, which computes them the same way before going on.
+TEST_F(EstimateCommand, NormalsOnlyWritesTheCoreFieldsOfTheFullRun) {
+  const std::string input = sphere_xyz(1500);
+  const std::string full_output = (folder_ / "full.csv").string(), core_output = (folder_ / "core.csv").string();
+  const RunResult full = run_vcm("estimate " + input + " -o " + full_output + " --raw-vcm -r 0.2 -R 0.5");
+  const RunResult core = run_vcm("estimate " + input + " -o " + core_output + " --raw-vcm -r 0.2 -R 0.5 --normals-only");
+  ASSERT_EQ(full.exit_code, 0) << full.output;
+  ASSERT_EQ(core.exit_code, 0) << core.output;
+  std::ifstream file(core_output);
+  std::string header;
+  std::getline(file, header);
+  EXPECT_EQ(header, "x,y,z,nx,ny,nz,l1,l2,l3,edge_score,vxx,vxy,vxz,vyy,vyz,vzz");
+  EXPECT_EQ(core.output.find("curvatures and features"), std::string::npos) << core.output;
+  const auto full_columns = read_columns(full_output), core_columns = read_columns(core_output);
+  ASSERT_EQ(core_columns.size(), 16u);
+  for (const auto& [name, values] : core_columns) {
+    ASSERT_EQ(values.size(), 1500u) << name;
+    EXPECT_EQ(values, full_columns.at(name)) << name;
+  }
+  const std::string other = (folder_ / "other.csv").string();
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + other + " --normals-only --threshold 0.1").exit_code, 1);
+  EXPECT_EQ(run_vcm("estimate " + input + " -o " + other + " --normals-only --edges-only").exit_code, 1);
+  const RunResult monte_carlo = run_vcm("estimate " + input + " -o " + other + " --normals-only --method monte-carlo");
+  EXPECT_EQ(monte_carlo.exit_code, 1);
+  EXPECT_NE(monte_carlo.output.find("--normals-only"), std::string::npos) << monte_carlo.output;
+  EXPECT_FALSE(fs::exists(other));
+}
