@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <span>
 #include <stdexcept>
 
 namespace vcm {
@@ -24,21 +25,22 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   detail::validate_points(points);
   detail::validate_offset_radius(offset_radius);
   CovarianceList result(static_cast<std::size_t>(points.rows()));
-  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   if (options.cell_method == CellMethod::Delaunay) {
-    const DelaunayNeighbors neighbors = delaunay_neighbors(
-        points, {.threads = detail::delaunay_threads(options.threads), .offset_radius = offset_radius});
-    detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
-      thread_local ConvexCell cell;
-      const std::size_t i = order[k];
-      const Eigen::Index site = neighbors.site_of[i];
-      detail::clip_by_neighbors(points, site, neighbors.indices.data() + neighbors.offsets[i],
-                        neighbors.indices.data() + neighbors.offsets[i + 1], offset_radius, cell);
-      // eq. 2.1, cell centred at p; bit-identical copies share one cell, each gets an equal share.
-      result[i] = cell_second_moment(cell, offset_radius) / neighbors.copy_count[i];
-    });
+    // Each cell as soon as its site's list is read, in the triangulation's (spatially sorted) order.
+    const DelaunaySites sites = for_each_delaunay_star(
+        points, {.threads = detail::delaunay_threads(options.threads), .offset_radius = offset_radius},
+        [&](Eigen::Index site, int copy_count, std::span<const Eigen::Index> neighbors) {
+          thread_local ConvexCell cell;
+          detail::clip_by_neighbors(points, site, neighbors.data(), neighbors.data() + neighbors.size(), offset_radius, cell);
+          // eq. 2.1, cell centred at p; bit-identical copies share one cell, each gets an equal share.
+          result[static_cast<std::size_t>(site)] = cell_second_moment(cell, offset_radius) / copy_count;
+        },
+        options.progress);
+    for (std::size_t i = 0; i < result.size(); ++i)
+      if (sites.site_of[i] != static_cast<Eigen::Index>(i)) result[i] = result[static_cast<std::size_t>(sites.site_of[i])];
     return result;
   }
+  const std::vector<std::uint32_t> order = detail::spatial_order(points);  // cache-friendly visits
   const KdTree tree(points);
   detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
     thread_local ConvexCell cell;

@@ -34,7 +34,9 @@
 #include <iterator>
 #include <memory>
 #include <stdexcept>
+#include <span>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace vcm {
@@ -350,17 +352,16 @@ std::vector<std::uint32_t> site_degrees(const Delaunay& triangulation, std::size
   return incident;
 }
 
-}  // namespace
-
-DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options) {
+// Steps 1 and 2, then with_triangulation(triangulation, sites) inside the same task arena (CGAL's
+// parallel insertion and whatever the caller runs on the result use the same threads).
+template <class WithTriangulation>
+void triangulate_sites(const Points& points, const DelaunayOptions& options, WithTriangulation&& with_triangulation) {
   detail::validate_points(points, 0);
   detail::check_threads(options.threads);
   if (!(options.offset_radius >= 0.0 && std::isfinite(options.offset_radius)))
     throw std::invalid_argument("offset_radius must be >= 0 and finite, got " + std::to_string(options.offset_radius));
   const int concurrency = options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency();
-  const std::size_t row_count = static_cast<std::size_t>(points.rows());
 
-  DelaunayNeighbors result;
   tbb::task_arena arena(concurrency);
   arena.execute([&] {
     // (1) One site per group of equal rows.
@@ -403,7 +404,51 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     if (triangulation.number_of_vertices() != site_count + frame_size)
       throw std::logic_error("delaunay_neighbors: CGAL kept " + std::to_string(triangulation.number_of_vertices()) +
                              " of " + std::to_string(site_count) + " distinct sites");
+    with_triangulation(static_cast<const Delaunay&>(triangulation), sites);
+  });
+#ifdef CGAL_LINKED_WITH_TBB
+  // The parallel triangulation's cells came from TBB's scalable allocator, which keeps freed
+  // blocks for reuse; nothing after this stage allocates from it, so hand them back to the system
+  // (1M points: about 50-80 MB of resident memory through every later stage).
+  scalable_allocation_command(TBBMALLOC_CLEAN_ALL_BUFFERS, nullptr);
+#endif
+}
 
+// The site vertices (not the frame's corners), in storage order: close to CGAL's spatially sorted
+// insertion order, so that consecutive stars share cells in cache.
+std::vector<VertexHandle> site_vertices(const Delaunay& triangulation, std::size_t site_count) {
+  std::vector<VertexHandle> vertices;
+  vertices.reserve(site_count);
+  for (auto it = triangulation.finite_vertices_begin(); it != triangulation.finite_vertices_end(); ++it)
+    if (it->info() >= 0) vertices.push_back(it);
+  return vertices;
+}
+
+// Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending, into `list`.
+struct StarWalker {
+  const Delaunay& triangulation;
+  bool full_dimension;
+  tbb::enumerable_thread_specific<StarScratch> star_scratch;
+  tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent_scratch;
+
+  StarWalker(const Delaunay& walked, bool three_dimensional) : triangulation(walked), full_dimension(three_dimensional) {}
+
+  void neighbors_of(VertexHandle v, std::vector<Eigen::Index>& list) {
+    list.clear();
+    if (full_dimension)
+      finite_star_3(triangulation, v, star_scratch.local(), list);
+    else
+      finite_star_low_dimension(triangulation, v, adjacent_scratch.local(), list);
+    std::sort(list.begin(), list.end());
+  }
+};
+
+}  // namespace
+
+DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options) {
+  const std::size_t row_count = static_cast<std::size_t>(points.rows());
+  DelaunayNeighbors result;
+  triangulate_sites(points, options, [&](const Delaunay& triangulation, Sites& sites) {
     // (3a) Degrees give the offsets, so lists go straight to their rows.
     const std::vector<std::uint32_t> degree = site_degrees(triangulation, row_count);
     result.offsets.resize(row_count + 1);
@@ -412,33 +457,21 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
       result.offsets[i + 1] = result.offsets[i] + degree[static_cast<std::size_t>(sites.site_of[i])];
     result.indices.resize(result.offsets[row_count]);
 
-    // (3b) Star of every vertex, in storage order (close to CGAL's spatially sorted insertion order).
-    std::vector<VertexHandle> vertices;
-    vertices.reserve(site_count);
-    for (auto it = triangulation.finite_vertices_begin(); it != triangulation.finite_vertices_end(); ++it)
-      if (it->info() >= 0) vertices.push_back(it);  // not the frame's corners
-    const bool full_dimension = triangulation.dimension() == 3;
-    tbb::enumerable_thread_specific<StarScratch> star_scratch;
-    tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent_scratch;
+    // (3b) Star of every vertex.
+    const std::vector<VertexHandle> vertices = site_vertices(triangulation, row_count);
+    StarWalker walker(triangulation, triangulation.dimension() == 3);
     tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list_scratch;
     std::atomic<bool> degree_mismatch{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 512),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        StarScratch& scratch = star_scratch.local();
-                        std::vector<VertexHandle>& adjacent = adjacent_scratch.local();
                         std::vector<Eigen::Index>& list = list_scratch.local();
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                          list.clear();
-                          if (full_dimension)
-                            finite_star_3(triangulation, vertices[k], scratch, list);
-                          else
-                            finite_star_low_dimension(triangulation, vertices[k], adjacent, list);
+                          walker.neighbors_of(vertices[k], list);
                           const auto row = static_cast<std::size_t>(vertices[k]->info());
                           if (list.size() != degree[row]) {
                             degree_mismatch = true;
                             continue;
                           }
-                          std::sort(list.begin(), list.end());
                           std::copy(list.begin(), list.end(),
                                     result.indices.begin() + static_cast<std::ptrdiff_t>(result.offsets[row]));
                         }
@@ -461,12 +494,38 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     result.site_of = std::move(sites.site_of);
     result.copy_count = std::move(sites.copy_count);
   });
-#ifdef CGAL_LINKED_WITH_TBB
-  // The parallel triangulation's cells came from TBB's scalable allocator, which keeps freed
-  // blocks for reuse; nothing after this stage allocates from it, so hand them back to the system
-  // (1M points: about 50-80 MB of resident memory through every later stage).
-  scalable_allocation_command(TBBMALLOC_CLEAN_ALL_BUFFERS, nullptr);
-#endif
+  return result;
+}
+
+DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions& options, const StarVisitor& visit,
+                                     const ProgressCallback& progress) {
+  DelaunaySites result;
+  triangulate_sites(points, options, [&](const Delaunay& triangulation, Sites& sites) {
+    const std::vector<VertexHandle> vertices = site_vertices(triangulation, static_cast<std::size_t>(points.rows()));
+    StarWalker walker(triangulation, triangulation.dimension() == 3);
+    tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list_scratch;
+    // Progress from the calling thread only, as detail::for_each_index reports it.
+    std::atomic<std::size_t> done{0};
+    const std::thread::id caller = std::this_thread::get_id();
+    const std::size_t count = vertices.size(), report_every = std::max<std::size_t>(1, count / 200);
+    std::size_t next_report = report_every;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+      std::vector<Eigen::Index>& list = list_scratch.local();
+      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+        walker.neighbors_of(vertices[k], list);
+        const Eigen::Index site = vertices[k]->info();
+        visit(site, sites.copy_count[static_cast<std::size_t>(site)], std::span<const Eigen::Index>(list));
+      }
+      const std::size_t finished = done += range.size();
+      if (progress && std::this_thread::get_id() == caller && finished >= next_report) {
+        next_report = finished + report_every;
+        progress(finished, count);
+      }
+    });
+    if (progress) progress(count, count);
+    result.site_of = std::move(sites.site_of);
+    result.copy_count = std::move(sites.copy_count);
+  });
   return result;
 }
 

@@ -14,7 +14,9 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <mutex>
 #include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -419,6 +421,54 @@ TEST(DelaunayNeighbors, TinyCloudsAreHandled) {
   Points tetrahedron(4, 3);
   tetrahedron << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
   EXPECT_EQ(checked_edges(tetrahedron, delaunay_neighbors(tetrahedron, {.threads = 2})).size(), 6u);
+}
+
+// for_each_delaunay_star hands each distinct site, once, the list that delaunay_neighbors stores
+// for its row, with its copy count; copies are not visited. Clouds of every dimension CGAL
+// reaches (0 to 3), with duplicates, with and without the frame, on one and two threads.
+TEST(DelaunayNeighbors, EachStarIsTheStoredList) {
+  std::vector<Points> clouds;
+  Points with_copies(34, 3);
+  with_copies.topRows(30) = testing::cube_volume_points(30, 1.0, 11);
+  for (int k = 0; k < 4; ++k) with_copies.row(30 + k) = with_copies.row(3 * k + 1);
+  clouds.push_back(with_copies);
+  clouds.push_back(testing::sphere_points(60, 1.0, 4));
+  clouds.push_back(testing::planar_grid(6, 0.5));
+  Points single(2, 3), pair(3, 3), triangle(3, 3);
+  single << 1, 2, 3, 1, 2, 3;
+  pair << 0, 0, 0, 1, 1, 1, 0, 0, 0;
+  triangle << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  clouds.insert(clouds.end(), {single, pair, triangle});
+  for (std::size_t c = 0; c < clouds.size(); ++c) {
+    for (const DelaunayOptions options : {DelaunayOptions{.threads = 1}, DelaunayOptions{.threads = 2, .offset_radius = 0.3}}) {
+      SCOPED_TRACE("cloud " + std::to_string(c) + ", threads " + std::to_string(options.threads));
+      const Points& points = clouds[c];
+      const DelaunayNeighbors stored = delaunay_neighbors(points, options);
+      std::mutex mutex;
+      std::vector<int> visits(static_cast<std::size_t>(points.rows()), 0);
+      std::vector<std::vector<Eigen::Index>> lists(visits.size());
+      std::vector<int> copy_counts(visits.size(), 0);
+      const DelaunaySites sites = for_each_delaunay_star(points, options, [&](Eigen::Index site, int copy_count, std::span<const Eigen::Index> list) {
+        const std::lock_guard lock(mutex);
+        const auto row = static_cast<std::size_t>(site);
+        ++visits[row];
+        lists[row].assign(list.begin(), list.end());
+        copy_counts[row] = copy_count;
+      });
+      EXPECT_EQ(sites.site_of, stored.site_of);
+      EXPECT_EQ(sites.copy_count, stored.copy_count);
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        const auto row = static_cast<std::size_t>(i);
+        if (stored.site_of[row] != i) {
+          EXPECT_EQ(visits[row], 0) << "copy " << i << " visited";
+          continue;
+        }
+        EXPECT_EQ(visits[row], 1) << i;
+        EXPECT_EQ(lists[row], neighbors_of(stored, i)) << i;
+        EXPECT_EQ(copy_counts[row], stored.copy_count[row]) << i;
+      }
+    }
+  }
 }
 
 TEST(DelaunayNeighbors, RejectsBadInput) {

@@ -11,6 +11,8 @@
 #include "vcm/types.h"
 
 #include <cstddef>
+#include <functional>
+#include <span>
 #include <vector>
 
 namespace vcm {
@@ -84,5 +86,26 @@ struct DelaunayOptions {
 /// @throws std::invalid_argument if a coordinate is not finite, options.threads < 0 or
 ///         options.offset_radius is negative or not finite
 [[nodiscard]] DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions& options = {});
+
+/// The sites of for_each_delaunay_star(): DelaunayNeighbors without the lists.
+struct DelaunaySites {
+  std::vector<Eigen::Index> site_of;  //!< #P: as DelaunayNeighbors::site_of
+  std::vector<int> copy_count;        //!< #P: as DelaunayNeighbors::copy_count
+};
+
+/// visit(site, copy_count, neighbours): a site's row (the smallest of its copies), how many rows
+/// share it, and its list, valid only during the call.
+using StarVisitor = std::function<void(Eigen::Index site, int copy_count, std::span<const Eigen::Index> neighbors)>;
+
+/// The lists of delaunay_neighbors() handed to `visit` one site at a time, from the same
+/// triangulation, instead of being stored: for a consumer that needs each list once (compute_vcm
+/// clips each cell as its list is read), this skips the pass over the cells that counts the
+/// degrees, the #P-row index array (8 bytes per neighbour, about 85 MB at 1M points), and reading
+/// it back. visit is called once per distinct site (not per copy), in parallel, in no set order,
+/// with the list that delaunay_neighbors(points, options) gives that site's row (sorted ascending).
+/// progress(done, total) counts sites, from the calling thread.
+/// @throws as delaunay_neighbors(), and whatever visit throws
+DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions& options, const StarVisitor& visit,
+                                     const ProgressCallback& progress = nullptr);
 
 }  // namespace vcm
