@@ -424,23 +424,40 @@ std::vector<VertexHandle> site_vertices(const Delaunay& triangulation, std::size
   return vertices;
 }
 
-// Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending, into `list`.
-struct StarWalker {
-  const Delaunay& triangulation;
-  bool full_dimension;
-  tbb::enumerable_thread_specific<StarScratch> star_scratch;
-  tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent_scratch;
+// Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending, into `list`. The
+// scratch is looked up once per range of vertices: a thread-specific lookup per vertex cost 3% of
+// the whole `vcm estimate` run at 1M points.
+struct StarScratchSet {
+  tbb::enumerable_thread_specific<StarScratch> star;
+  tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent;
+  tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list;
+};
 
-  StarWalker(const Delaunay& walked, bool three_dimensional) : triangulation(walked), full_dimension(three_dimensional) {}
+class StarWalker {
+ public:
+  StarWalker(const Delaunay& triangulation, StarScratchSet& scratch)
+      : triangulation_(triangulation),
+        full_dimension_(triangulation.dimension() == 3),
+        star_(scratch.star.local()),
+        adjacent_(scratch.adjacent.local()),
+        list_(scratch.list.local()) {}
 
-  void neighbors_of(VertexHandle v, std::vector<Eigen::Index>& list) {
-    list.clear();
-    if (full_dimension)
-      finite_star_3(triangulation, v, star_scratch.local(), list);
+  const std::vector<Eigen::Index>& neighbors_of(VertexHandle v) {
+    list_.clear();
+    if (full_dimension_)
+      finite_star_3(triangulation_, v, star_, list_);
     else
-      finite_star_low_dimension(triangulation, v, adjacent_scratch.local(), list);
-    std::sort(list.begin(), list.end());
+      finite_star_low_dimension(triangulation_, v, adjacent_, list_);
+    std::sort(list_.begin(), list_.end());
+    return list_;
   }
+
+ private:
+  const Delaunay& triangulation_;
+  bool full_dimension_;
+  StarScratch& star_;
+  std::vector<VertexHandle>& adjacent_;
+  std::vector<Eigen::Index>& list_;
 };
 
 }  // namespace
@@ -459,14 +476,13 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
 
     // (3b) Star of every vertex.
     const std::vector<VertexHandle> vertices = site_vertices(triangulation, row_count);
-    StarWalker walker(triangulation, triangulation.dimension() == 3);
-    tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list_scratch;
+    StarScratchSet scratch;
     std::atomic<bool> degree_mismatch{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 512),
                       [&](const tbb::blocked_range<std::size_t>& range) {
-                        std::vector<Eigen::Index>& list = list_scratch.local();
+                        StarWalker walker(triangulation, scratch);
                         for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                          walker.neighbors_of(vertices[k], list);
+                          const std::vector<Eigen::Index>& list = walker.neighbors_of(vertices[k]);
                           const auto row = static_cast<std::size_t>(vertices[k]->info());
                           if (list.size() != degree[row]) {
                             degree_mismatch = true;
@@ -502,17 +518,16 @@ DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions
   DelaunaySites result;
   triangulate_sites(points, options, [&](const Delaunay& triangulation, Sites& sites) {
     const std::vector<VertexHandle> vertices = site_vertices(triangulation, static_cast<std::size_t>(points.rows()));
-    StarWalker walker(triangulation, triangulation.dimension() == 3);
-    tbb::enumerable_thread_specific<std::vector<Eigen::Index>> list_scratch;
+    StarScratchSet scratch;
     // Progress from the calling thread only, as detail::for_each_index reports it.
     std::atomic<std::size_t> done{0};
     const std::thread::id caller = std::this_thread::get_id();
     const std::size_t count = vertices.size(), report_every = std::max<std::size_t>(1, count / 200);
     std::size_t next_report = report_every;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 256), [&](const tbb::blocked_range<std::size_t>& range) {
-      std::vector<Eigen::Index>& list = list_scratch.local();
+      StarWalker walker(triangulation, scratch);
       for (std::size_t k = range.begin(); k != range.end(); ++k) {
-        walker.neighbors_of(vertices[k], list);
+        const std::vector<Eigen::Index>& list = walker.neighbors_of(vertices[k]);
         const Eigen::Index site = vertices[k]->info();
         visit(site, sites.copy_count[static_cast<std::size_t>(site)], std::span<const Eigen::Index>(list));
       }
