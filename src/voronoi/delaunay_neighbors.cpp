@@ -6,6 +6,8 @@
 // 8 far corners when an offset radius is given (the header's "Frame"; corners have negative info);
 // (3) count every vertex's neighbours from the cells (Euler), then walk the stars in parallel and
 // write each list straight to its row; (4) copy the lists of duplicated sites to their copies.
+// for_each_delaunay_star runs (1) and (2), then hands each star's list to its visitor instead of
+// (3) and (4).
 #include "vcm/voronoi/delaunay_neighbors.h"
 
 #include "common/parallel.h"
@@ -424,9 +426,9 @@ std::vector<VertexHandle> site_vertices(const Delaunay& triangulation, std::size
   return vertices;
 }
 
-// Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending, into `list`. The
-// scratch is looked up once per range of vertices: a thread-specific lookup per vertex cost 3% of
-// the whole `vcm estimate` run at 1M points.
+// Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending. The thread's
+// scratch is looked up once per range of vertices, not per vertex (TBB's thread-specific lookups
+// 1.40 → 1.14% of a 1M `vcm estimate --normals-only` run, most of the rest being CGAL's own).
 struct StarScratchSet {
   tbb::enumerable_thread_specific<StarScratch> star;
   tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent;
