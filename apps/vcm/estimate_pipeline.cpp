@@ -257,10 +257,12 @@ EstimateOutput run_estimate_pipeline(const EstimateSettings& settings, const Poi
   const std::vector<std::uint32_t> order = spatial_order(points);
   std::vector<std::uint32_t> rank(order.size());
   Points sorted(points.rows(), 3);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
-    rank[order[k]] = static_cast<std::uint32_t>(k);
-  }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 16384), [&](const tbb::blocked_range<std::size_t>& ranks) {
+    for (std::size_t k = ranks.begin(); k != ranks.end(); ++k) {
+      sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
+      rank[order[k]] = static_cast<std::uint32_t>(k);
+    }
+  });
   return estimate_sorted(settings, points, sorted, rank);
 }
 

@@ -9,7 +9,6 @@
 
 #include "vcm/types.h"
 
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -25,27 +24,8 @@ inline std::uint64_t spread_bits(std::uint64_t x) {  // 21 bits → every third 
   return x;
 }
 
-inline std::vector<std::uint32_t> spatial_order(const Points& points) {
-  const auto count = static_cast<std::uint32_t>(points.rows());
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(count);
-  if (count == 0) return {};
-  const Eigen::RowVector3d lo = points.colwise().minCoeff();
-  const Eigen::RowVector3d extent = (points.colwise().maxCoeff() - lo).cwiseMax(1e-300);
-  const double cells = static_cast<double>((1u << 21) - 1);
-  for (std::uint32_t i = 0; i < count; ++i) {
-    std::uint64_t code = 0;
-    for (int axis = 0; axis < 3; ++axis) {
-      const double unit = (points(i, axis) - lo[axis]) / extent[axis];
-      code |= spread_bits(static_cast<std::uint64_t>(std::clamp(unit, 0.0, 1.0) * cells)) << axis;
-    }
-    keyed[i] = {code, i};
-  }
-  // Rows the caller already sorted (the CLI sorts once; the stages it calls sort again) cost one
-  // pass instead of a sort.
-  if (!std::is_sorted(keyed.begin(), keyed.end())) std::sort(keyed.begin(), keyed.end());
-  std::vector<std::uint32_t> order(count);
-  for (std::uint32_t k = 0; k < count; ++k) order[k] = keyed[k].second;
-  return order;
-}
+/// The Morton order of the points' rows (ties by row); computed in parallel, the same for any
+/// thread count.
+std::vector<std::uint32_t> spatial_order(const Points& points);
 
 }  // namespace vcm::detail

@@ -71,12 +71,16 @@ struct Sites {
 // the comparisons in contiguous memory; the rare runs of equal x are then ordered by (y, z, row).
 std::vector<Eigen::Index> lexicographic_order(const Points& points) {
   std::vector<std::pair<double, Eigen::Index>> keyed(static_cast<std::size_t>(points.rows()));
-  for (Eigen::Index i = 0; i < points.rows(); ++i) keyed[static_cast<std::size_t>(i)] = {points(i, 0), i};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const tbb::blocked_range<std::size_t>& rows) {
+    for (std::size_t i = rows.begin(); i != rows.end(); ++i) keyed[i] = {points(static_cast<Eigen::Index>(i), 0), static_cast<Eigen::Index>(i)};
+  });
   tbb::parallel_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
     return a.first < b.first || (!(b.first < a.first) && a.second < b.second);
   });
   std::vector<Eigen::Index> order(keyed.size());
-  for (std::size_t k = 0; k < keyed.size(); ++k) order[k] = keyed[k].second;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const tbb::blocked_range<std::size_t>& ranks) {
+    for (std::size_t k = ranks.begin(); k != ranks.end(); ++k) order[k] = keyed[k].second;
+  });
   for (std::size_t begin = 0; begin < keyed.size();) {
     std::size_t end = begin + 1;
     while (end < keyed.size() && keyed[end].first == keyed[begin].first) ++end;  // == : -0.0 and 0.0 tie
