@@ -12,6 +12,19 @@
 
 namespace vcm {
 namespace detail {
+namespace {
+
+std::uint64_t spread_bits(std::uint64_t x) {  // 21 bits → every third bit of 63
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+}  // namespace
 
 std::vector<std::uint32_t> spatial_order(const Points& points) {
   const auto count = static_cast<std::uint32_t>(points.rows());

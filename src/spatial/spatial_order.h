@@ -14,16 +14,6 @@
 
 namespace vcm::detail {
 
-inline std::uint64_t spread_bits(std::uint64_t x) {  // 21 bits → every third bit of 63
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 /// The Morton order of the points' rows (ties by row); computed in parallel, the same for any
 /// thread count.
 std::vector<std::uint32_t> spatial_order(const Points& points);

@@ -38,7 +38,6 @@
 #include <stdexcept>
 #include <span>
 #include <string>
-#include <thread>
 #include <utility>
 
 namespace vcm {
@@ -422,9 +421,9 @@ void triangulate_sites(const Points& points, const DelaunayOptions& options, Wit
 
 // The site vertices (not the frame's corners), in storage order: close to CGAL's spatially sorted
 // insertion order, so that consecutive stars share cells in cache.
-std::vector<VertexHandle> site_vertices(const Delaunay& triangulation, std::size_t site_count) {
+std::vector<VertexHandle> site_vertices(const Delaunay& triangulation) {
   std::vector<VertexHandle> vertices;
-  vertices.reserve(site_count);
+  vertices.reserve(triangulation.number_of_vertices());
   for (auto it = triangulation.finite_vertices_begin(); it != triangulation.finite_vertices_end(); ++it)
     if (it->info() >= 0) vertices.push_back(it);
   return vertices;
@@ -481,7 +480,7 @@ DelaunayNeighbors delaunay_neighbors(const Points& points, const DelaunayOptions
     result.indices.resize(result.offsets[row_count]);
 
     // (3b) Star of every vertex.
-    const std::vector<VertexHandle> vertices = site_vertices(triangulation, row_count);
+    const std::vector<VertexHandle> vertices = site_vertices(triangulation);
     StarScratchSet scratch;
     std::atomic<bool> degree_mismatch{false};
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 512),
@@ -523,27 +522,19 @@ DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions
                                      const ProgressCallback& progress) {
   DelaunaySites result;
   triangulate_sites(points, options, [&](const Delaunay& triangulation, Sites& sites) {
-    const std::vector<VertexHandle> vertices = site_vertices(triangulation, static_cast<std::size_t>(points.rows()));
+    const std::vector<VertexHandle> vertices = site_vertices(triangulation);
     StarScratchSet scratch;
-    // Progress from the calling thread only, as detail::for_each_index reports it.
-    std::atomic<std::size_t> done{0};
-    const std::thread::id caller = std::this_thread::get_id();
-    const std::size_t count = vertices.size(), report_every = std::max<std::size_t>(1, count / 200);
-    std::size_t next_report = report_every;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 256), [&](const tbb::blocked_range<std::size_t>& range) {
+    detail::ProgressReporter reporter(progress, vertices.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
       StarWalker walker(triangulation, scratch);
       for (std::size_t k = range.begin(); k != range.end(); ++k) {
         const std::vector<Eigen::Index>& list = walker.neighbors_of(vertices[k]);
         const Eigen::Index site = vertices[k]->info();
         visit(site, sites.copy_count[static_cast<std::size_t>(site)], std::span<const Eigen::Index>(list));
       }
-      const std::size_t finished = done += range.size();
-      if (progress && std::this_thread::get_id() == caller && finished >= next_report) {
-        next_report = finished + report_every;
-        progress(finished, count);
-      }
+      reporter.add(range.size());
     });
-    if (progress) progress(count, count);
+    reporter.finish();
     result.site_of = std::move(sites.site_of);
     result.copy_count = std::move(sites.copy_count);
   });
