@@ -226,21 +226,17 @@ void add_outside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const 
   march(t_closest, t0);
 }
 
-void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen::Vector3d& from,
-              const Eigen::Vector3d& to, FaceSums& sums) {
-  const double kappa = normal.dot(from.cross(to));  // dθ/dt · s²
-  if (kappa == 0.0) return;                          // edge line through the foot point
-  const Eigen::Vector3d y0 = from - k.h * normal;
-  const Eigen::Vector3d d = to - from;
-  // Where the edge crosses the circle s = a: |y0 + t d|² = a².
+// The parameters 0 ≤ t ≤ 1 of the edge y0 + t d, in order, with where it crosses the circle
+// |y| = a inside (0, 1) (numerically stable pair of roots), padded with 1s: four breaks, three
+// pieces, empty ones of length 0. No circle when a² = 0.
+std::array<double, 4> circle_breaks(const Eigen::Vector3d& y0, const Eigen::Vector3d& d, double disc_radius_squared) {
   std::array<double, 4> breaks{0.0, 1.0, 1.0, 1.0};
   int break_count = 1;
-  if (k.disc_radius > 0.0) {
-    const double qa = d.squaredNorm(), qb = y0.dot(d), qc = y0.squaredNorm() - k.disc_radius * k.disc_radius;
+  if (disc_radius_squared > 0.0) {
+    const double qa = d.squaredNorm(), qb = y0.dot(d), qc = y0.squaredNorm() - disc_radius_squared;
     const double discriminant = qb * qb - qa * qc;
     if (discriminant > 0.0) {
       const double root = std::sqrt(discriminant);
-      // Numerically stable pair of roots.
       const double q = -(qb + std::copysign(root, qb));
       double r1 = q / qa, r2 = q != 0.0 ? qc / q : r1;
       if (r1 > r2) std::swap(r1, r2);
@@ -248,8 +244,17 @@ void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen
       if (r2 > 0.0 && r2 < 1.0) breaks[break_count++] = r2;
     }
   }
-  breaks[break_count++] = 1.0;
-  for (int i = 0; i + 1 < break_count; ++i) {
+  return breaks;
+}
+
+void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen::Vector3d& from,
+              const Eigen::Vector3d& to, FaceSums& sums) {
+  const double kappa = normal.dot(from.cross(to));  // dθ/dt · s²
+  if (kappa == 0.0) return;                          // edge line through the foot point
+  const Eigen::Vector3d y0 = from - k.h * normal;
+  const Eigen::Vector3d d = to - from;
+  const std::array<double, 4> breaks = circle_breaks(y0, d, k.disc_radius * k.disc_radius);
+  for (int i = 0; i + 1 < 4; ++i) {
     const double t0 = breaks[i], t1 = breaks[i + 1];
     if (t1 <= t0) continue;
     const Eigen::Vector3d y_mid = y0 + 0.5 * (t0 + t1) * d;
@@ -260,9 +265,8 @@ void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen
   }
 }
 
-}  // namespace
-
-Covariance cell_second_moment(const ConvexCell& cell, double radius) {
+// The face-by-face quadrature above, summed over the cell.
+Covariance quadrature_moment(const ConvexCell& cell, double radius) {
   Covariance total = Covariance::Zero();
   for (const CellFace& face : cell.faces()) {
     if (face.offset <= 0.0) continue;  // the site lies on this face: its cone has no volume
@@ -276,6 +280,142 @@ Covariance cell_second_moment(const ConvexCell& cell, double radius) {
     total += sums.nn * (n * n.transpose()) + n * sums.ne.transpose() + sums.ne * n.transpose() + sums.ee;
   }
   return 0.5 * (total + total.transpose());
+}
+
+// A product of complex numbers whose argument is a sum of angles: one atan2 per face instead of
+// one per edge piece. Each factor's argument is half a fan triangle's angle (in (−π/2, π/2)), and
+// every sum taken here is known to lie in [0, π): a result below −π/2 is that sum past ±π.
+class AngleSum {
+ public:
+  void add(double real, double imaginary) {
+    const double next_real = real_ * real - imaginary_ * imaginary;
+    imaginary_ = real_ * imaginary + imaginary_ * real;
+    real_ = next_real;
+    const double size = std::abs(real_) + std::abs(imaginary_);
+    if (size > 1e150 || size < 1e-150) {  // keep the product in range (rare: many tiny factors)
+      real_ /= size;
+      imaginary_ /= size;
+    }
+  }
+  [[nodiscard]] double sum() const {
+    const double angle = std::atan2(imaginary_, real_);
+    return angle < -0.5 * M_PI ? angle + 2.0 * M_PI : angle;
+  }
+
+ private:
+  double real_ = 1.0, imaginary_ = 0.0;
+};
+
+// The closed form (docs/method.md, "Exact integration"): the cone over each face, cut by the
+// sphere, is the face's part in the disc (polynomial moments: fan triangles and disc sectors) plus
+// R⁵/5 ∫ ωωᵀ dω over the directions Ω_out where the cell reaches beyond R. On the sphere,
+// ∫_A ωωᵀ dω = |A|/3 I − ⅙ ∮_∂A (m ωᵀ + ω mᵀ) ds (ωωᵀ − I/3 is a degree-2 harmonic), and ∂Ω_out
+// is only where the faces cross the sphere, the circles s = a: along a cell edge beyond the ball
+// the two faces' parts meet and cancel. |Ω_out| is summed face by face from the fan triangles
+// beyond the disc (Van Oosterom–Strackee) minus their sectors. `cancellation` receives the size
+// of the arc terms over the size of the result: the digits lost when they cancel.
+Covariance closed_form_moment(const ConvexCell& cell, double radius, double& cancellation) {
+  const double R = radius, R5 = R * R * R * R * R;
+  const std::vector<Eigen::Vector3d>& vertices = cell.vertices();
+  Eigen::Matrix3d total = Eigen::Matrix3d::Zero();
+  double outside_solid_angle = 0.0, arc_size = 0.0;
+  for (const CellFace& face : cell.faces()) {
+    const double h = face.offset;
+    if (h <= 0.0) continue;  // the site lies on this face: its cone has no volume
+    const Eigen::Vector3d& n = face.normal;
+    const std::span<const std::uint32_t> loop = cell.loop(face);
+    const std::size_t size = loop.size();
+    // Half the solid angle of the fan triangles (foot, A, B) beyond the disc: tan(Ω/2) = N/D.
+    AngleSum fan;
+    if (h >= R) {  // the whole face is beyond the ball: only its solid angle counts
+      for (std::size_t i = 0; i < size; ++i) {
+        const Eigen::Vector3d& A = vertices[loop[i]];
+        const Eigen::Vector3d& B = vertices[loop[i + 1 == size ? 0 : i + 1]];
+        const double length_a = A.norm(), length_b = B.norm();
+        fan.add(h * (length_a * length_b + A.dot(B) + h * (length_a + length_b)), h * n.dot(A.cross(B)));
+      }
+      outside_solid_angle += 2.0 * fan.sum();
+      continue;
+    }
+    const double h2 = h * h, a2 = (R - h) * (R + h), a = std::sqrt(a2);
+    AngleSum sectors;                                   // half the disc sectors' angle
+    Eigen::Vector3d e_sum = Eigen::Vector3d::Zero();    // ∫ e dθ over the sectors
+    Eigen::Matrix3d ee_ends = Eigen::Matrix3d::Zero();  // ∫ eeᵀ dθ less its (Δθ/2)(I − nnᵀ)
+    FaceSums inside;
+    const FaceConstants constants = face_constants(h, radius);
+    for (std::size_t i = 0; i < size; ++i) {
+      const Eigen::Vector3d& from = vertices[loop[i]];
+      const Eigen::Vector3d& to = vertices[loop[i + 1 == size ? 0 : i + 1]];
+      const double kappa = n.dot(from.cross(to));  // dθ/dt · s²
+      if (kappa == 0.0) continue;                  // edge line through the foot point
+      const Eigen::Vector3d y0 = from - h * n, d = to - from;
+      const std::array<double, 4> breaks = circle_breaks(y0, d, a2);
+      for (int k = 0; k + 1 < 4; ++k) {
+        const double t0 = breaks[k], t1 = breaks[k + 1];
+        if (t1 <= t0) continue;
+        if ((y0 + 0.5 * (t0 + t1) * d).squaredNorm() <= a2) {
+          add_inside_piece(constants, y0, d, kappa, t0, t1, inside);
+          continue;
+        }
+        const Eigen::Vector3d y_start = y0 + t0 * d, y_end = y0 + t1 * d;
+        const double s_start = y_start.norm(), s_end = y_end.norm();  // ≥ a > 0
+        const double twice_area = (t1 - t0) * kappa, dot = y_start.dot(y_end);
+        sectors.add(s_start * s_end + dot, twice_area);
+        const double u_start = std::sqrt(h2 + s_start * s_start), u_end = std::sqrt(h2 + s_end * s_end);
+        fan.add(h * (u_start * u_end + h2 + dot + h * (u_start + u_end)), h * twice_area);
+        // ∫ e dθ = n × (e₀ − e₁) and ∫ eeᵀ dθ = (Δθ/2)(I − nnᵀ) − ¼[e tᵀ + t eᵀ] from e₀ to e₁,
+        // t = n × e.
+        const Eigen::Vector3d e_start = y_start / s_start, e_end = y_end / s_end;
+        const Eigen::Vector3d t_start = n.cross(e_start), t_end = n.cross(e_end);
+        e_sum += t_start - t_end;
+        ee_ends += 0.25 * (e_start * t_start.transpose() + t_start * e_start.transpose() - e_end * t_end.transpose() -
+                           t_end * e_end.transpose());
+      }
+    }
+    const double sector_angle = 2.0 * sectors.sum();
+    outside_solid_angle += 2.0 * fan.sum() - (1.0 - h / R) * sector_angle;
+    const Eigen::Matrix3d nn = n * n.transpose();
+    const Eigen::Matrix3d ee = ee_ends + (0.5 * sector_angle) * (Eigen::Matrix3d::Identity() - nn);
+    const Eigen::Matrix3d ne = n * e_sum.transpose() + e_sum * n.transpose();
+    // The sectors: W_in(a) over their angles. The arcs: m = (a n − h e)/R, ω = (h n + a e)/R,
+    // ds = (a/R) dθ on the unit sphere.
+    const Eigen::Matrix3d sector_part =
+        (h / 5.0) * ((h2 * a2 / 2.0) * sector_angle * nn + (h * a2 * a / 3.0) * ne + (a2 * a2 / 4.0) * ee);
+    const Eigen::Matrix3d arc_part =
+        (R5 / 30.0) * (a / (R * R * R)) * ((2.0 * a * h * sector_angle) * nn + (a2 - h2) * ne - (2.0 * h * a) * ee);
+    arc_size += arc_part.cwiseAbs().maxCoeff();
+    total += inside.nn * nn + n * inside.ne.transpose() + inside.ne * n.transpose() + inside.ee + sector_part - arc_part;
+  }
+  total += (R5 / 15.0 * outside_solid_angle) * Eigen::Matrix3d::Identity();
+  const double result_size = total.cwiseAbs().maxCoeff();
+  cancellation = result_size > 0.0 ? arc_size / result_size : 0.0;
+  return 0.5 * (total + total.transpose());
+}
+
+}  // namespace
+
+// The closed form is exact up to rounding, but at a large R a needle-shaped cell's caps beyond
+// the ball are small regions described by their long boundaries, and the arc terms cancel: the
+// digits lost grow like R over the cell's width (icosahedron, 1M points: arc terms up to 413
+// times the result at R = 0.2, 4,000 typical at R = 20, where the closed form was off by up to
+// 8e-8). A cell with a face nearer than R/kClosedFormReach to its site, or whose arc terms exceed
+// kClosedFormCancellation times the result, takes the graded quadrature (≈1e-11 there). 30 keeps
+// two clippings of one cell that differ by rounding (DelaunayNeighbors.FrameKeepsEveryCellWithin
+// TheCube, R = 20) within 1e-12 of each other; at R = 0.2 it sends 24% of the 1M cloud's cells
+// to the quadrature, and integration still takes 3.7 µs per cell instead of 4.7.
+constexpr double kClosedFormReach = 5000.0;
+constexpr double kClosedFormCancellation = 30.0;
+
+Covariance cell_second_moment(const ConvexCell& cell, double radius) {
+  double nearest_face = radius;
+  for (const CellFace& face : cell.faces())
+    if (face.offset > 0.0) nearest_face = std::min(nearest_face, face.offset);
+  if (radius <= kClosedFormReach * nearest_face) {
+    double cancellation = 0.0;
+    const Covariance moment = closed_form_moment(cell, radius, cancellation);
+    if (cancellation <= kClosedFormCancellation) return moment;
+  }
+  return quadrature_moment(cell, radius);
 }
 
 }  // namespace vcm

@@ -53,6 +53,29 @@ Covariance prism_moment(double radius, double x0, double x1, double y0, double y
   return cell_second_moment(cell, radius);
 }
 
+// The ball cut by one oblique plane at distance h (the cube's faces lie beyond the ball): slicing
+// along the normal, V_nn = π∫_{−R}^{h}(R²−z²) z² dz and, across it, (π/4)∫_{−R}^{h}(R²−z²)² dz.
+// The closed form is exact to rounding here (the graded quadrature it replaced was off by 2.5e-10
+// at h = 0.3 R, on the face's long edges beyond the disc).
+TEST(CellSecondMoment, BallCutByAnObliquePlaneIsExactToRounding) {
+  const Eigen::Vector3d normal = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  for (const double radius : {0.2, 1.0, 20.0}) {
+    for (const double fraction : {1e-3, 0.3, 0.7, 0.99}) {
+      SCOPED_TRACE(::testing::Message() << "R = " << radius << ", h = " << fraction << " R");
+      const double h = fraction * radius, R = radius;
+      ConvexCell cell;
+      cell.reset_to_cube(R);
+      cell.clip(normal, h, 1e-12 * R);
+      const double along = M_PI * (R * R * h * h * h / 3 - h * h * h * h * h / 5 + 2 * R * R * R * R * R / 15);
+      const double across =
+          M_PI / 4 * (R * R * R * R * h - 2 * R * R * h * h * h / 3 + h * h * h * h * h / 5 + 8 * R * R * R * R * R / 15);
+      const Covariance expected =
+          across * (Covariance::Identity() - normal * normal.transpose()) + along * normal * normal.transpose();
+      EXPECT_LE((cell_second_moment(cell, R) - expected).norm(), 1e-14 * expected.norm());
+    }
+  }
+}
+
 // R = 20 and a cross-section of 7e-4: the cube's faces z = ±R meet the cell around their foot,
 // where the sphere's cap above them is 2e-10 of R deep. The direct form of W(s) − W(0) there
 // lost 7 digits (1.5e-7 relative); the factored form leaves 2.6e-12, which the bound keeps.

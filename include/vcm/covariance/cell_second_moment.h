@@ -13,14 +13,18 @@ namespace vcm {
 /// Second moment of cell ∩ B(0,R) about the origin (design note §2).
 ///
 /// cell ∩ B is the union of the cones from 0 over the faces. For a face on n·x = h, put
-/// y = x − h n in its plane, s = |y|, e = y/s, a² = R² − h². Along each ray of the face's fan the
-/// radial integral has a closed form W(s) (inside the ball: (h/5)(h²s²/2 nnᵀ + h s³/3 (neᵀ+enᵀ)
-/// + s⁴/4 eeᵀ); beyond s = a the cone is cut by the sphere and contributes R⁵/5 ∫ ωωᵀ dω, with
-/// W = ⅓[(1−c³) nnᵀ + σ³ (neᵀ+enᵀ) + (2−3c+c³) eeᵀ], c = h/√(h²+s²), σ = s/√(h²+s²)). By Green's
-/// theorem in polar coordinates the face integral is ∮ W dθ along its edges, dθ = n·(A×B)/s² dt.
-/// Edge pieces inside the ball are polynomial in t and integrated exactly; pieces outside are
-/// smooth (s ≥ a) and integrated by Gauss–Legendre on panels graded from the point closest to
-/// the face's foot point, so near-degenerate fans stay accurate (2–8 nodes per panel by its length/distance ratio; ≈1e-11 relative).
+/// y = x − h n in its plane, s = |y|, e = y/s, a² = R² − h². The cone's part inside the ball is
+/// the face's part in the disc s ≤ a, whose moments are polynomial ((h/5) ∫ x xᵀ dA over fan
+/// triangles and disc sectors); beyond the disc the cone is cut by the sphere and contributes
+/// R⁵/5 ∫ ωωᵀ dω. Summed over the faces that is R⁵/5 ∫ ωωᵀ dω over the directions Ω_out where
+/// the cell reaches beyond R, and ∫_A ωωᵀ dω = |A|/3 I − ⅙ ∮_∂A (m ωᵀ + ω mᵀ) ds is a closed
+/// form on ∂Ω_out, the circles where the faces cross the sphere (along an edge beyond the ball the
+/// two faces' parts cancel): no quadrature, one atan2 per face for its sectors' angle and one for
+/// its share of |Ω_out| (Van Oosterom–Strackee). Where those boundary terms exceed the result 30
+/// times — needle-shaped cells at a radius thousands of times their width, as at R = 20 — each
+/// face's ∮ W dθ along its edges (Green's theorem in polar coordinates) is integrated instead,
+/// exactly inside the disc and by Gauss–Legendre on panels graded from the foot point beyond it
+/// (2–8 nodes per panel by its length/distance ratio; ≈1e-11 relative).
 ///
 /// @param[in] cell     convex cell containing the origin, every face offset h > 0
 /// @param[in] radius   R > 0
