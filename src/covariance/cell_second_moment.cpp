@@ -285,6 +285,13 @@ Covariance quadrature_moment(const ConvexCell& cell, double radius) {
 // A product of complex numbers whose argument is a sum of angles: one atan2 per face instead of
 // one per edge piece. Each factor's argument is half a fan triangle's angle (in (−π/2, π/2)), and
 // every sum taken here is known to lie in [0, π): a result below −π/2 is that sum past ±π.
+// One end of a disc sector: its point y in the face's plane (from the foot), s = |y| and
+// u = √(h² + s²), the distance from the site.
+struct SectorEnd {
+  Eigen::Vector3d y;
+  double s, u;
+};
+
 class AngleSum {
  public:
   void add(double real, double imaginary) {
@@ -343,35 +350,66 @@ Covariance closed_form_moment(const ConvexCell& cell, double radius, double& can
     Eigen::Matrix3d ee_ends = Eigen::Matrix3d::Zero();  // ∫ eeᵀ dθ less its (Δθ/2)(I − nnᵀ)
     FaceSums inside;
     const FaceConstants constants = face_constants(h, radius);
+    // ∫ e dθ = n × (e₀ − e₁) and ∫ eeᵀ dθ = (Δθ/2)(I − nnᵀ) − ¼[e tᵀ + t eᵀ] from e₀ to e₁
+    // (t = n × e) depend only on the sectors' ends: added with weight +1 at a start, −1 at an end.
+    // A vertex beyond the disc ends one sector and starts the next, so its weights cancel and it is
+    // skipped; what remains are the circle crossings (and the ends of edges skipped below).
+    const auto add_end = [&](const SectorEnd& end, double weight) {
+      const Eigen::Vector3d e = end.y / end.s, t = n.cross(e);
+      e_sum += weight * t;
+      ee_ends += (0.25 * weight) * (e * t.transpose() + t * e.transpose());
+    };
+    const auto vertex_end = [&](const Eigen::Vector3d& vertex) {
+      const Eigen::Vector3d y = vertex - h * n;
+      return SectorEnd{y, y.norm(), vertex.norm()};
+    };
+    const auto crossing_end = [&](const Eigen::Vector3d& y) {
+      const double s = y.norm();
+      return SectorEnd{y, s, std::sqrt(h2 + s * s)};
+    };
+    const SectorEnd first_vertex = vertex_end(vertices[loop[0]]);
+    SectorEnd from_vertex = first_vertex;
+    double first_weight = 0.0, from_weight = 0.0;  // the ends' weights still owed at loop[0], loop[i]
     for (std::size_t i = 0; i < size; ++i) {
+      const bool last = i + 1 == size;
       const Eigen::Vector3d& from = vertices[loop[i]];
-      const Eigen::Vector3d& to = vertices[loop[i + 1 == size ? 0 : i + 1]];
+      const Eigen::Vector3d& to = vertices[loop[last ? 0 : i + 1]];
+      const SectorEnd to_vertex = last ? first_vertex : vertex_end(to);
+      double to_weight = 0.0;
       const double kappa = n.dot(from.cross(to));  // dθ/dt · s²
-      if (kappa == 0.0) continue;                  // edge line through the foot point
-      const Eigen::Vector3d y0 = from - h * n, d = to - from;
-      const std::array<double, 4> breaks = circle_breaks(y0, d, a2);
-      for (int k = 0; k + 1 < 4; ++k) {
-        const double t0 = breaks[k], t1 = breaks[k + 1];
-        if (t1 <= t0) continue;
-        if ((y0 + 0.5 * (t0 + t1) * d).squaredNorm() <= a2) {
-          add_inside_piece(constants, y0, d, kappa, t0, t1, inside);
-          continue;
+      if (kappa != 0.0) {                          // else the edge line runs through the foot point
+        const Eigen::Vector3d y0 = from - h * n, d = to - from;
+        const std::array<double, 4> breaks = circle_breaks(y0, d, a2);
+        for (int k = 0; k + 1 < 4; ++k) {
+          const double t0 = breaks[k], t1 = breaks[k + 1];
+          if (t1 <= t0) continue;
+          if ((y0 + 0.5 * (t0 + t1) * d).squaredNorm() <= a2) {
+            add_inside_piece(constants, y0, d, kappa, t0, t1, inside);
+            continue;
+          }
+          const SectorEnd start = t0 == 0.0 ? from_vertex : crossing_end(y0 + t0 * d);
+          const SectorEnd end = t1 == 1.0 ? to_vertex : crossing_end(y0 + t1 * d);  // s ≥ a > 0
+          const double twice_area = (t1 - t0) * kappa, dot = start.y.dot(end.y);
+          sectors.add(start.s * end.s + dot, twice_area);
+          fan.add(h * (start.u * end.u + h2 + dot + h * (start.u + end.u)), h * twice_area);
+          if (t0 == 0.0)
+            from_weight += 1.0;
+          else
+            add_end(start, 1.0);
+          if (t1 == 1.0)
+            to_weight -= 1.0;
+          else
+            add_end(end, -1.0);
         }
-        const Eigen::Vector3d y_start = y0 + t0 * d, y_end = y0 + t1 * d;
-        const double s_start = y_start.norm(), s_end = y_end.norm();  // ≥ a > 0
-        const double twice_area = (t1 - t0) * kappa, dot = y_start.dot(y_end);
-        sectors.add(s_start * s_end + dot, twice_area);
-        const double u_start = std::sqrt(h2 + s_start * s_start), u_end = std::sqrt(h2 + s_end * s_end);
-        fan.add(h * (u_start * u_end + h2 + dot + h * (u_start + u_end)), h * twice_area);
-        // ∫ e dθ = n × (e₀ − e₁) and ∫ eeᵀ dθ = (Δθ/2)(I − nnᵀ) − ¼[e tᵀ + t eᵀ] from e₀ to e₁,
-        // t = n × e.
-        const Eigen::Vector3d e_start = y_start / s_start, e_end = y_end / s_end;
-        const Eigen::Vector3d t_start = n.cross(e_start), t_end = n.cross(e_end);
-        e_sum += t_start - t_end;
-        ee_ends += 0.25 * (e_start * t_start.transpose() + t_start * e_start.transpose() - e_end * t_end.transpose() -
-                           t_end * e_end.transpose());
       }
+      if (i == 0)
+        first_weight = from_weight;
+      else if (from_weight != 0.0)
+        add_end(from_vertex, from_weight);
+      from_vertex = to_vertex;
+      from_weight = to_weight;
     }
+    if (first_weight + from_weight != 0.0) add_end(first_vertex, first_weight + from_weight);
     const double sector_angle = 2.0 * sectors.sum();
     outside_solid_angle += 2.0 * fan.sum() - (1.0 - h / R) * sector_angle;
     const Eigen::Matrix3d nn = n * n.transpose();
