@@ -105,6 +105,27 @@ void ConvexCell::add_cut_face(const Eigen::Vector3d& unit_normal, double unit_of
   next_faces_.push_back(CellFace{unit_normal, unit_offset, first, static_cast<std::uint32_t>(cut_.size())});
 }
 
+// The new face from the edges the crossed faces left on the plane (general position: cut_ holds
+// only the crossings, indices first_new, first_new + 1, …), chained from the first crossing.
+// False, and nothing added, if they do not close into one loop through every crossing.
+bool ConvexCell::chain_cut_face(std::uint32_t first_new, const Eigen::Vector3d& unit_normal, double unit_offset) {
+  if (cut_.size() < 3 || cut_edges_.size() != cut_.size()) return false;
+  successor_.assign(cut_.size(), kNone);
+  for (const auto& [from, to] : cut_edges_) successor_[from - first_new] = to;
+  const auto first = static_cast<std::uint32_t>(next_loops_.size());
+  std::uint32_t vertex = cut_.front();
+  for (std::size_t step = 0; step < cut_.size(); ++step) {
+    next_loops_.push_back(vertex);
+    vertex = successor_[vertex - first_new];
+    if (vertex == kNone || (vertex == cut_.front()) != (step + 1 == cut_.size())) {
+      next_loops_.resize(first);
+      return false;
+    }
+  }
+  next_faces_.push_back(CellFace{unit_normal, unit_offset, first, static_cast<std::uint32_t>(cut_.size())});
+  return true;
+}
+
 // A vertex on the plane whose faces were all dropped, with too few points for a new face, belongs
 // to no face any more (degenerate cuts only): it is removed so that vertices() holds only corners.
 void ConvexCell::drop_unreferenced_vertices() {
@@ -149,6 +170,11 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
     next_vertices_.push_back(vertices_[v]);
   }
 
+  // In general position (no vertex on the plane) each face the plane crosses leaves it at one
+  // crossing and comes back at another; the new face runs that edge the other way.
+  const bool vertices_on_plane = !cut_.empty();
+  const auto first_new = static_cast<std::uint32_t>(next_vertices_.size());
+  cut_edges_.clear();
   next_faces_.clear();
   next_loops_.clear();
   crossings_.clear();
@@ -161,22 +187,24 @@ bool ConvexCell::clip(const Eigen::Vector3d& normal, double offset, double toler
     // plane, which the new face covers.
     if (!any_strictly_inside) continue;
     CellFace kept{face.normal, face.offset, static_cast<std::uint32_t>(next_loops_.size()), 0};
+    std::uint32_t leaves = kNone, returns = kNone;
     for (std::uint32_t i = 0; i < face.size; ++i) {
       const std::uint32_t a = loop[i], b = loop[i + 1 == face.size ? 0 : i + 1];
       const double da = distances_[a], db = distances_[b];
       if (da <= tolerance) next_loops_.push_back(renumbered_[a]);
       // A crossing only between a vertex strictly inside and one strictly beyond: an end within
       // the tolerance is the crossing itself.
-      if ((da < -tolerance && db > tolerance) || (da > tolerance && db < -tolerance))
-        next_loops_.push_back(crossing(a, b));
+      if (da < -tolerance && db > tolerance) next_loops_.push_back(leaves = crossing(a, b));
+      if (da > tolerance && db < -tolerance) next_loops_.push_back(returns = crossing(a, b));
     }
+    if (leaves != kNone && returns != kNone) cut_edges_.push_back({returns, leaves});
     kept.size = static_cast<std::uint32_t>(next_loops_.size()) - kept.first;
     if (kept.size >= 3)
       next_faces_.push_back(kept);
     else
       next_loops_.resize(kept.first);
   }
-  add_cut_face(unit_normal, unit_offset);
+  if (vertices_on_plane || !chain_cut_face(first_new, unit_normal, unit_offset)) add_cut_face(unit_normal, unit_offset);
   // Vertices strictly inside keep a face (one with such a vertex keeps ≥ 3 corners), crossings
   // belong to such faces, and the points on the plane to the new face when it has ≥ 3 of them.
   if (cut_.size() < 3) drop_unreferenced_vertices();

@@ -60,7 +60,8 @@ class ConvexCell {
  private:
   [[nodiscard]] bool coincides_with_a_face(const Eigen::Vector3d& unit_normal, double tolerance) const;
   std::uint32_t crossing(std::uint32_t a, std::uint32_t b);  // new vertex on edge ab, shared by its two faces
-  void add_cut_face(const Eigen::Vector3d& unit_normal, double unit_offset);
+  void add_cut_face(const Eigen::Vector3d& unit_normal, double unit_offset);  // by angle
+  bool chain_cut_face(std::uint32_t first_new, const Eigen::Vector3d& unit_normal, double unit_offset);
   void drop_unreferenced_vertices();
 
   std::vector<Eigen::Vector3d> vertices_;
@@ -81,6 +82,8 @@ class ConvexCell {
   std::vector<std::uint32_t> first_crossing_;  // old index of an outside end → its first crossing
   std::vector<std::uint32_t> cut_;        // new indices of the vertices on the plane
   std::vector<std::pair<double, std::uint32_t>> by_angle_;  // cut_ by angle about the new face's centroid
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cut_edges_;  // new face's edges (from, to)
+  std::vector<std::uint32_t> successor_;  // crossing − first_new → the next corner of the new face
 };
 
 }  // namespace vcm
