@@ -437,12 +437,12 @@ Covariance closed_form_moment(const ConvexCell& cell, double radius, double& can
 // digits lost grow like R over the cell's width (icosahedron, 1M points: arc terms up to 413
 // times the result at R = 0.2, 4,000 typical at R = 20, where the closed form was off by up to
 // 8e-8). A cell with a face nearer than R/kClosedFormReach to its site, or whose arc terms exceed
-// kClosedFormCancellation times the result, takes the graded quadrature (≈1e-11 there). 30 keeps
-// two clippings of one cell that differ by rounding (DelaunayNeighbors.FrameKeepsEveryCellWithin
-// TheCube, R = 20) within 1e-12 of each other; at R = 0.2 it sends 24% of the 1M cloud's cells
-// to the quadrature, and integration still takes 3.7 µs per cell instead of 4.7.
+// kClosedFormCancellation times the result, takes the graded quadrature (≈1e-11 there). Below
+// 100 the closed form stays within 4e-12 of itself in long double (100k cells at R = 0.2, where
+// the quadrature is off by up to 1.2e-10); at R = 0.2 it sends 2.6% of the 1M cloud's cells to
+// the quadrature.
 constexpr double kClosedFormReach = 5000.0;
-constexpr double kClosedFormCancellation = 30.0;
+constexpr double kClosedFormCancellation = 100.0;
 
 Covariance cell_second_moment(const ConvexCell& cell, double radius) {
   double nearest_face = radius;

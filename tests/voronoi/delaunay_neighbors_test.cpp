@@ -356,7 +356,11 @@ TEST(DelaunayNeighbors, ThreadCountsAgree) {
 // The frame (options.offset_radius = R) may drop Delaunay edges, but only those whose bisector
 // cannot bound the cell within the cube [−R, R]³: the lists are subsets of the frameless ones and
 // clip the cube to the same cell, whose moments (eq. 2.1) then agree to rounding. On a cube's
-// surface every sample is on the hull and the frame drops the hull's long edges.
+// surface every sample is on the hull and the frame drops the hull's long edges. "Rounding": the
+// two lists clip in different orders, so the two polytopes' vertices differ in their last bits,
+// and at R = 20 their moments evaluated in long double already differ by up to 1.3e-12 relative
+// on the cube's surface (the double results by 2.7e-12); a bisector wrongly dropped would change
+// a moment by far more than the 1e-11 allowed.
 TEST(DelaunayNeighbors, FrameKeepsEveryCellWithinTheCube) {
   struct Cloud {
     const char* name;
@@ -385,7 +389,7 @@ TEST(DelaunayNeighbors, FrameKeepsEveryCellWithinTheCube) {
         largest_difference = std::max(
             largest_difference, (cell_second_moment(with_frame, offset_radius) - expected).norm() / expected.norm());
       }
-      EXPECT_LT(largest_difference, 1e-12);
+      EXPECT_LT(largest_difference, 1e-11);
     }
   }
 }

@@ -20,7 +20,7 @@ namespace vcm {
 /// the cell reaches beyond R, and ∫_A ωωᵀ dω = |A|/3 I − ⅙ ∮_∂A (m ωᵀ + ω mᵀ) ds is a closed
 /// form on ∂Ω_out, the circles where the faces cross the sphere (along an edge beyond the ball the
 /// two faces' parts cancel): no quadrature, one atan2 per face for its sectors' angle and one for
-/// its share of |Ω_out| (Van Oosterom–Strackee). Where those boundary terms exceed the result 30
+/// its share of |Ω_out| (Van Oosterom–Strackee). Where those boundary terms exceed the result 100
 /// times — needle-shaped cells at a radius thousands of times their width, as at R = 20 — each
 /// face's ∮ W dθ along its edges (Green's theorem in polar coordinates) is integrated instead,
 /// exactly inside the disc and by Gauss–Legendre on panels graded from the foot point beyond it
