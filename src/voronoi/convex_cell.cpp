@@ -3,7 +3,8 @@
 // Why faces and not a vertex graph: cells of regular samplings (grids, co-spherical points) have
 // vertices where more than three planes meet. Clipping each face's loop on its own
 // (Sutherland–Hodgman) with one tolerance for "on the plane" handles those without topology
-// repair; the new face is the convex polygon of the points on the plane, ordered by angle. The
+// repair; the new face is the convex polygon of the points on the plane: chained from the edges
+// the cut faces leave on it when no vertex lies on the plane, ordered by angle otherwise. The
 // faces index one vertex list, so a plane costs one signed distance per vertex (a cell of a
 // surface sample has about 20 vertices and 54 face corners) and a cut edge yields one new vertex,
 // shared by its two faces. Cells have a few dozen vertices, so linear scans beat any adjacency
