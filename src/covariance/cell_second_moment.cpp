@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace vcm {
@@ -299,7 +300,7 @@ class AngleSum {
     imaginary_ = real_ * imaginary + imaginary_ * real;
     real_ = next_real;
     const double size = std::abs(real_) + std::abs(imaginary_);
-    if (size > 1e150 || size < 1e-150) {  // keep the product in range (rare: many tiny factors)
+    if (size > 1e150 || (size < 1e-150 && size > 0.0)) {  // keep the product in range (rare)
       real_ /= size;
       imaginary_ /= size;
     }
@@ -425,8 +426,11 @@ Covariance closed_form_moment(const ConvexCell& cell, double radius, double& can
     total += inside.nn * nn + n * inside.ne.transpose() + inside.ne * n.transpose() + inside.ee + sector_part - arc_part;
   }
   total += (R5 / 15.0 * outside_solid_angle) * Eigen::Matrix3d::Identity();
+  // A result that is not finite (no input here gives one) counts as cancelled: the quadrature decides.
   const double result_size = total.cwiseAbs().maxCoeff();
-  cancellation = result_size > 0.0 ? arc_size / result_size : 0.0;
+  cancellation = !std::isfinite(result_size) || !std::isfinite(arc_size) ? std::numeric_limits<double>::infinity()
+                 : result_size > 0.0                                     ? arc_size / result_size
+                                                                         : 0.0;
   return 0.5 * (total + total.transpose());
 }
 
