@@ -15,11 +15,12 @@
 //    the outliers too and groups the same additions differently (4e-16). With every outlier
 //    farther than 2√3·R from the cloud this is all, and 1e-12 is asked for.
 //  - an outlier between 2R and 2√3·R cuts the cube outside the ball. cell ∩ ball is the same set,
-//    but the polytope has other faces, and the part of each face's cone beyond the sphere is
-//    integrated by Gauss–Legendre (cell_second_moment.h), so V(p) moves by the quadrature error:
-//    measured 1.6e-10, where the value without outliers is itself 1.7e-10 from the slicing
-//    reference (tests/support/reference_vcm.h) and the value with them 2e-11. This band is held
-//    to 1e-9: the integrator's accuracy, not rounding.
+//    but the polytope has other faces, and the integration (cell_second_moment.h: closed form,
+//    or Gauss–Legendre where the closed form's terms would cancel) goes through them, so V(p)
+//    moves by the integrator's error: measured 1.6e-10 when every cell took the quadrature,
+//    where the value without outliers was itself 1.7e-10 from the slicing reference
+//    (tests/support/reference_vcm.h) and the value with them 2e-11. This band is held to 1e-9:
+//    the integrator's accuracy, not rounding.
 #include "vcm/covariance/convolve.h"
 #include "vcm/covariance/voronoi_covariance.h"
 #include "vcm/estimate/analyze.h"
