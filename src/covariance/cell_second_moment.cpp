@@ -283,9 +283,6 @@ Covariance quadrature_moment(const ConvexCell& cell, double radius) {
   return 0.5 * (total + total.transpose());
 }
 
-// A product of complex numbers whose argument is a sum of angles: one atan2 per face instead of
-// one per edge piece. Each factor's argument is half a fan triangle's angle (in (−π/2, π/2)), and
-// every sum taken here is known to lie in [0, π): a result below −π/2 is that sum past ±π.
 // One end of a disc sector: its point y in the face's plane (from the foot), s = |y| and
 // u = √(h² + s²), the distance from the site.
 struct SectorEnd {
@@ -293,6 +290,9 @@ struct SectorEnd {
   double s, u;
 };
 
+// A product of complex numbers whose argument is a sum of angles: one atan2 per face instead of
+// one per edge piece. Each factor's argument is half a fan triangle's angle (in (−π/2, π/2)), and
+// every sum taken here is known to lie in [0, π): a result below −π/2 is that sum past ±π.
 class AngleSum {
  public:
   void add(double real, double imaginary) {
