@@ -21,6 +21,7 @@ namespace {
 
 struct SampleSettings {
   std::string shape, output, features;
+  std::string noise_model = "ball";  // --noise-model, turned into options.noise_model
   std::size_t count = 0;
   SampleOptions options;
   bool band = false;
@@ -83,13 +84,14 @@ int run_sample(SampleSettings settings, bool angle_given, bool radius_given, boo
   if (band_options_given && !settings.band)
     throw std::invalid_argument("--band-count/--band-width need --diagonal-band");
   if (!settings.band) settings.options.band_count = 0;
+  settings.options.noise_model = settings.noise_model == "gaussian" ? NoiseModel::Gaussian : NoiseModel::Ball;
 
   const GroundTruthSample sample = mesh ? sample_mesh(read_triangle_mesh(settings.shape), settings.count, settings.options)
                                         : sample_shape(*shape, settings.count, settings.options);
   write_ground_truth(settings.output, sample, settings.ascii);
-  std::fprintf(stderr, "[vcm] wrote %lld points of %s (noise %g, seed %u%s) to %s\n",
-               static_cast<long long>(sample.positions.rows()), settings.shape.c_str(),
-               settings.options.noise, settings.options.seed,
+  std::fprintf(stderr, "[vcm] wrote %lld points of %s (noise %g %s, seed %u%s) to %s\n",
+               static_cast<long long>(sample.positions.rows()), settings.shape.c_str(), settings.options.noise,
+               settings.noise_model.c_str(), settings.options.seed,
                settings.band ? (", with " + std::to_string(settings.options.band_count) + " band points").c_str() : "",
                settings.output.c_str());
 
@@ -139,8 +141,16 @@ std::function<int()> add_sample_command(CLI::App& app) {
       ->required()->check(CLI::Range(std::size_t{1}, std::size_t{1} << 31));
   command->add_option("-o,--output", settings->output, "Output file: .ply (binary unless --ascii) or .csv")->required();
   SampleOptions& options = settings->options;
-  command->add_option("--noise", options.noise, "Radius of the ball the noise is uniform in (§7.3.1)")
+  command->add_option("--noise", options.noise,
+                      "Noise level SIGMA: the radius of the ball (--noise-model ball) or the standard "
+                      "deviation per coordinate (gaussian); implicit shapes: in units of the unit ball")
       ->check(non_negative())->capture_default_str();
+  command->add_option("--noise-model", settings->noise_model,
+                      "ball: uniform in the ball of radius SIGMA (§7.3.1); gaussian: i.i.d. normal, "
+                      "standard deviation SIGMA per coordinate. Every shape and mesh")
+      ->check(CLI::IsMember({"ball", "gaussian"}))
+      ->type_name("ball|gaussian")
+      ->capture_default_str();
   command->add_option("-s,--seed", options.seed, "Random seed")->capture_default_str();
   CLI::Option* angle = command->add_option("--angle", options.fold_angle_degrees,
                                            "folded-rectangle: angle between the face normals, degrees, [0, 180)")

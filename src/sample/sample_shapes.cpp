@@ -1,9 +1,10 @@
 // src/sample/sample_shapes.cpp — the closed test shapes (icosahedron, cube, sphere, torus), the
-// dispatch to the parameter-square shapes, the noise and the §6.2.1 band, and the ground truth
-// layout shared with sample_mesh.cpp.
+// dispatch to the parameter-square and implicit shapes, the noise models and the §6.2.1 band, and
+// the ground truth layout shared with sample_mesh.cpp.
 #include "vcm/sample/sample_shapes.h"
 
 #include "sample/sample_support.h"
+#include "vcm/sample/implicit_surface.h"
 #include "vcm/sample/sample_icosahedron.h"
 
 #include <Eigen/Eigenvalues>
@@ -186,6 +187,11 @@ Eigen::Vector3d ball_noise(std::mt19937_64& generator, double radius) {
   return radius * offset;
 }
 
+Eigen::Vector3d gaussian_noise(std::mt19937_64& generator, double sigma) {
+  std::normal_distribution<double> normal(0.0, sigma);
+  return {normal(generator), normal(generator), normal(generator)};  // braced: drawn x, y, z in order
+}
+
 void check_noise(double noise) {
   if (!(noise >= 0.0) || !std::isfinite(noise))
     throw std::invalid_argument("noise must be a finite number >= 0, got " + std::to_string(noise));
@@ -236,7 +242,9 @@ GroundTruthSample make_ground_truth(const std::vector<SurfacePoint>& surface,
     const SurfacePoint& point = surface[static_cast<std::size_t>(i)];
     sample.surface_points.row(i) = point.position.transpose();
     Eigen::Vector3d position = point.position;
-    if (options.noise > 0.0) position += ball_noise(noise, options.noise);  // §7.3.1 noise model
+    if (options.noise > 0.0)
+      position += options.noise_model == NoiseModel::Gaussian ? gaussian_noise(noise, options.noise)
+                                                              : ball_noise(noise, options.noise);  // §7.3.1
     sample.positions.row(i) = position.transpose();
     sample.normals.row(i) = point.normal.transpose();
     sample.curvatures.row(i) << point.k1, point.k2;
@@ -255,7 +263,8 @@ GroundTruthSample make_ground_truth(const std::vector<SurfacePoint>& surface,
 
 const std::vector<std::string>& shape_names() {
   static const std::vector<std::string> names = {
-      "icosahedron", "cube", "sphere", "torus", "folded-rectangle", "sincos", "exp", "cylinder-planes"};
+      "icosahedron", "cube", "sphere", "torus", "folded-rectangle", "sincos", "exp", "cylinder-planes",
+      "ellipsoid", "tanglecube", "implicit-torus", "open-cylinder", "saddle", "paraboloid"};
   return names;
 }
 
@@ -271,6 +280,15 @@ GroundTruthSample sample_shape(Shape shape, std::size_t count, const SampleOptio
   std::mt19937_64 generator = detail::random_stream(options.seed, 0);
   std::vector<LineSegment> edges;
   std::vector<SurfacePoint> surface;
+  if (is_implicit_shape(shape)) {
+    Eigen::Vector3d centre;
+    double scale = 1.0;
+    surface = detail::implicit_shape_points(shape, count, options.seed, centre, scale);
+    GroundTruthSample sample = detail::make_ground_truth(surface, count, {}, options);
+    sample.normalisation_centre = centre;
+    sample.normalisation_scale = scale;
+    return sample;
+  }
   switch (shape) {
     case Shape::Icosahedron:
       surface = icosahedron_points(count, options.seed, edges);

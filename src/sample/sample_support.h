@@ -1,8 +1,8 @@
 // src/sample/sample_support.h — internal: what the shape and mesh samplers share (not installed).
 //
 // Each sampler produces SurfacePoints (a point of the surface with its exact differential
-// geometry); make_ground_truth() adds the ball noise and the sharp-edge distances and lays the
-// rows out as a GroundTruthSample.
+// geometry); make_ground_truth() adds the noise (ball or Gaussian) and the sharp-edge distances
+// and lays the rows out as a GroundTruthSample.
 #pragma once
 
 #include "vcm/sample/sample_shapes.h"
@@ -44,11 +44,14 @@ void set_principal_frame(const Eigen::Vector3d& x_a, const Eigen::Vector3d& x_b,
                          const Eigen::Vector3d& x_aa, const Eigen::Vector3d& x_ab,
                          const Eigen::Vector3d& x_bb, SurfacePoint& point);
 
+/// A vector of three independent normal coordinates with standard deviation `sigma`.
+[[nodiscard]] Eigen::Vector3d gaussian_noise(std::mt19937_64& generator, double sigma);
+
 /// Throws std::invalid_argument naming `noise` unless it is finite and >= 0.
 void check_noise(double noise);
 
-/// Rows [0, regular_count) regular, the rest band points; noise from random_stream(seed, 1);
-/// feature distances to sharp_edges from the noisy positions.
+/// Rows [0, regular_count) regular, the rest band points; noise of options.noise_model from
+/// random_stream(seed, 1); feature distances to sharp_edges from the noisy positions.
 [[nodiscard]] GroundTruthSample make_ground_truth(const std::vector<SurfacePoint>& surface,
                                                   std::size_t regular_count,
                                                   std::vector<LineSegment> sharp_edges,
@@ -66,5 +69,13 @@ void check_noise(double noise);
 /// The sharp edges of a shape with a parameter square (the fold; none for the others).
 [[nodiscard]] std::vector<LineSegment> parameter_square_sharp_edges(Shape shape,
                                                                     const SampleOptions& options);
+
+// implicit_shapes.cpp: the six implicit shapes (see sample_shapes.h, implicit_surface.h).
+
+/// `count` area-uniform points of an implicit shape with ground truth, already normalised;
+/// `centre` and `scale` receive the normalisation (surface point = (X − centre) / scale).
+[[nodiscard]] std::vector<SurfacePoint> implicit_shape_points(Shape shape, std::size_t count,
+                                                              unsigned seed, Eigen::Vector3d& centre,
+                                                              double& scale);
 
 }  // namespace vcm::detail

@@ -1,6 +1,7 @@
 // include/vcm/sample/sample_shapes.h — seeded test clouds of the paper's shapes, with the exact
 // ground truth of every point: normal, principal curvatures and directions, distance to the
-// nearest sharp edge and that edge's direction, distance to the open border.
+// nearest sharp edge and that edge's direction, distance to the open border. Also six implicit
+// surfaces F = 0 (implicit_surface.h), normalised to the unit ball.
 //
 // In: a shape, a point count and SampleOptions. Out: a GroundTruthSample, one row per point, and
 // the true sharp edges as line segments (sample_sharp_edges() turns them into the dense "real
@@ -31,18 +32,34 @@ enum class Shape {
   SinCosSurface,    //!< §6.1: z = sin(3x) + cos(y), (x, y) ∈ [0, 1]²
   ExpSurface,       //!< §6.1: z = exp(−x²) + exp(−y²), (x, y) ∈ [−½, ½]²
   CylinderPlanes,   //!< §6.2.2: half-cylinder of radius 0.1 joined to the planes y = ±0.1
+  // Implicit surfaces (implicit_shape_surface() in implicit_surface.h), each normalised after
+  // sampling: centred on the barycentre of its samples, farthest sample at distance 1.
+  Ellipsoid,      //!< x²/1 + y²/0.7² + z²/0.45² = 1
+  Tanglecube,     //!< x⁴ − 5x² + y⁴ − 5y² + z⁴ − 5z² + 11.8 = 0 (genus 5, saddle regions)
+  ImplicitTorus,  //!< (|x|² + a² − b²)² = 4a²(x² + y²), a = 1, b = 0.4
+  OpenCylinder,   //!< x² + y² = 1 with |z| <= 1.2 and x <= 0.6 (open: a 254° sector)
+  Saddle,         //!< z = (x² − y²)/2 over |x|, |y| <= 1 (open)
+  Paraboloid,     //!< z = (x² + y²)/2 over x² + y² <= 1 (open)
 };
 
 /// Names as `vcm sample` spells them, in enum order: "icosahedron", "cube", "sphere", "torus",
-/// "folded-rectangle", "sincos", "exp", "cylinder-planes".
+/// "folded-rectangle", "sincos", "exp", "cylinder-planes", "ellipsoid", "tanglecube",
+/// "implicit-torus", "open-cylinder", "saddle", "paraboloid".
 [[nodiscard]] const std::vector<std::string>& shape_names();
 
 /// The shape called `name` (one of shape_names()), or nullopt.
 [[nodiscard]] std::optional<Shape> shape_from_name(const std::string& name);
 
+/// How the noise vector added to each surface point is drawn (SampleOptions::noise = σ).
+enum class NoiseModel {
+  Ball,      //!< uniform in the ball of radius σ (§7.3.1)
+  Gaussian,  //!< i.i.d. normal coordinates with standard deviation σ each (mean 0)
+};
+
 /// Options of sample_shape() and sample_mesh(); the defaults live here and nowhere else.
 struct SampleOptions {
-  double noise = 0.0;    //!< radius of the ball the noise vector is uniform in (§7.3.1), >= 0
+  double noise = 0.0;  //!< σ of noise_model, >= 0: the ball's radius or the per-coordinate deviation
+  NoiseModel noise_model = NoiseModel::Ball;  //!< Ball: the §7.3.1 model (the default)
   unsigned seed = 1;     //!< same seed and options give the same points (same standard library)
   double fold_angle_degrees = 10.0;  //!< FoldedRectangle: angle between the two face normals
   double sphere_radius = 1.0;        //!< Sphere
@@ -77,10 +94,16 @@ struct GroundTruthSample {
   Points feature_directions;  //!< #P by 3: unit direction of that nearest segment (NaN if none)
   /// #P: distance from surface_points to the open border of the surface (+inf if closed):
   /// within the surface for FoldedRectangle and CylinderPlanes (they unroll onto a rectangle),
-  /// in the (x, y) parameter domain for the two graphs, Euclidean for meshes
+  /// in the (x, y) parameter domain for the two graphs, Euclidean for meshes and for the open
+  /// implicit shapes (open-cylinder, saddle, paraboloid)
   Eigen::VectorXd boundary_distances;
   Eigen::VectorXi in_band;             //!< #P: 1 for the §6.2.1 band points, 0 otherwise
   std::vector<LineSegment> sharp_edges;  //!< the true sharp edges, as segments
+  /// The implicit shapes are normalised: surface_points = (X − normalisation_centre) /
+  /// normalisation_scale for the points X of the surface as its equation defines it. Centre 0 and
+  /// scale 1 for every other shape and for meshes.
+  Eigen::Vector3d normalisation_centre = Eigen::Vector3d::Zero();
+  double normalisation_scale = 1.0;
 };
 
 /// `count` points of `shape` with ground truth (paper §6.1, §6.2, §7.3).
@@ -88,8 +111,21 @@ struct GroundTruthSample {
 /// Sampling: uniform by area on the icosahedron (through sample_icosahedron(count, seed), so the
 /// surface points are the same as its noise-free ones), cube, sphere, torus, folded rectangle and
 /// cylinder-planes; uniform in the (x, y) parameter domain for the two graphs, as §6.1 does (not
-/// uniform by area). The noise, a vector uniform in the ball of radius options.noise, is drawn from
-/// a separate random stream, so the surface points do not depend on the noise.
+/// uniform by area); uniform by area up to O((ε κ)²) on the implicit shapes
+/// (sample_implicit_surface() in implicit_surface.h). The noise (options.noise_model: a vector
+/// uniform in the ball of radius options.noise, or normal with standard deviation options.noise
+/// per coordinate) is drawn from a separate random stream, so the surface points do not depend on
+/// the noise.
+///
+/// Implicit shapes (Ellipsoid … Paraboloid; equations and boxes in docs/ground_truth.md): after
+/// sampling, the surface points are translated so that their barycentre b is the origin and
+/// scaled by 1/s, s = max |X − b| over the samples, so the farthest is at distance 1 (a single
+/// point: s = 1); curvatures are multiplied by s, boundary distances divided by s, normals and
+/// directions unchanged (GroundTruthSample::normalisation_centre, normalisation_scale). The noise
+/// is added after normalisation, so σ is in units of the unit ball. Normals are ∇F / |∇F|:
+/// outward on the closed ones and the open cylinder, +z on the saddle and paraboloid. The
+/// boundary distance of the open ones is Euclidean, to the border curve where F = 0 meets the box
+/// (border_distances() in implicit_surface.h).
 ///
 /// Shapes with a parameter rectangle map it onto the unit square (u, v) ∈ [0, 1]²:
 ///   FoldedRectangle  s = 2u − 1 across the fold (signed distance to it within the surface),
@@ -110,7 +146,7 @@ struct GroundTruthSample {
 ///
 /// @param[in] shape    which shape
 /// @param[in] count    number of regular points (0 allowed)
-/// @param[in] options  noise, seed, shape sizes, band
+/// @param[in] options  noise, noise model, seed, shape sizes, band
 /// @return count + options.band_count rows
 /// @throws std::invalid_argument naming the option: noise < 0 or not finite, a radius <= 0,
 ///         torus minor >= major, fold angle outside [0, 180), band_width outside (0, 1], or a
