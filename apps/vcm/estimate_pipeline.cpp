@@ -8,6 +8,7 @@
 #include "vcm/estimate/analyze.h"
 #include "vcm/estimate/curvature.h"
 #include "vcm/estimate/default_radii.h"
+#include "vcm/estimate/height_fit_curvature.h"
 #include "vcm/spatial/spatial_order.h"
 
 #include <tbb/blocked_range.h>
@@ -65,7 +66,7 @@ CovarianceList voronoi_covariance(const EstimateSettings& settings, const Points
 // --normals-only), then the optional raw V(p). `points` and output.features are in input order;
 // the stages' results are in spatial order, and input row i takes their entry rank[i].
 void fill_table(const EstimateSettings& settings, const Points& points, const std::vector<std::uint32_t>& rank,
-                const CovarianceList& vcm, const Analysis& analysis, const Curvature* curvatures,
+                const CovarianceList& vcm, const Analysis& analysis, const Points& normals, const Curvature* curvatures,
                 EstimateOutput& output) {
   for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "l1", "l2", "l3", "edge_score"}) output.columns.push_back({name});
   if (curvatures != nullptr) {
@@ -98,7 +99,7 @@ void fill_table(const EstimateSettings& settings, const Points& points, const st
     });
   };
   fill(points, false);
-  fill(analysis.normals, true);
+  fill(normals, true);
   fill(analysis.eigenvalues, true);
   fill(analysis.edge_scores, true);
   if (curvatures != nullptr) {
@@ -130,12 +131,16 @@ void add_input_output_options(CLI::App& command, std::string& input, std::string
 }
 
 void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
-  command.add_option("-R,--offset-radius", settings.offset_radius, "Offset radius R of eq. 2.1 (default: 10 r)")
+  command.add_option("-R,--offset-radius", settings.offset_radius, "Offset radius R of eq. 2.1 (default: min(r, radius holding ~50 samples))")
       ->check(kPositive);
   command.add_option("-r,--convolution-radius", settings.convolution_radius,
                      "Convolution radius r of eq. 2.2 (default: B(p,r) holds ~50 points)")->check(kPositive);
   command.add_option("--kernel", settings.kernel, "Convolution kernel: ball (eq. 2.2), hat (1-|x-p|/r), knn")
       ->check(CLI::IsMember({"ball", "hat", "knn"}))->capture_default_str();
+  command.add_option("--curvature", settings.curvature,
+                     "Estimator of k1 k2 d1 d2: fit (a quadric over B(p,r) in the VCM's frame) or vcm (eq. 6.10's "
+                     "eigenvalue ratios)")
+      ->check(CLI::IsMember({"fit", "vcm"}))->capture_default_str();
   command.add_option("-k,--k", settings.neighbor_count, "Neighbours summed by --kernel knn")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   command.add_option("--robust", settings.robust_neighbors,
@@ -172,6 +177,11 @@ PointCloud read_input_cloud(const std::string& input) {
 
 namespace {
 
+Curvature zero_curvature(Eigen::Index count) {
+  return Curvature{Eigen::VectorXd::Zero(count), Eigen::VectorXd::Zero(count), Points::Zero(count, 3),
+                   Points::Zero(count, 3), Eigen::VectorXd::Zero(count)};
+}
+
 // The pipeline on `points`, input_points in spatial order (points.row(rank[i]) = input_points.row(i));
 // the output is in input order.
 EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& input_points, const Points& points,
@@ -190,8 +200,11 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
       std::fprintf(stderr, "[vcm] convolution radius r = %.6g (derived: B(p,r) holds ~50 points)\n", r);
     }
     if (R <= 0.0) {
-      R = 10.0 * r;
-      std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: 10 r)\n", R);
+      // docs/method.md, "Default radii": a few sample spacings, the radius of ~50 samples, never
+      // above r: the cells then see the samples around them and not across thin parts or borders.
+      R = std::min(r, suggested.convolution_radius);
+      std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: min(r, radius of ~50 samples); raise -R for "
+                           "noise above ~R/10 or outliers, see docs/method.md)\n", R);
     }
   }
   const Kernel kernel = kernel_named(settings.kernel);
@@ -207,8 +220,12 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
                                              .progress = progress_printer("convolution")});
   const Analysis analysis = analyze(points, convolved, {.threads = settings.threads});
   std::fprintf(stderr, "[vcm] convolution and eigen-analysis done (%.2f s)\n", seconds_since(start));
+  const HeightFitOptions fit_options{.kernel = kernel, .neighbor_count = std::max(settings.neighbor_count, 6),
+                                     .threads = settings.threads};
   if (settings.normals_only) {
-    fill_table(settings, input_points, rank, vcm, analysis, nullptr, output);
+    // The fit's normals, as the full run writes them; its curvatures are dropped.
+    const HeightFit fit = height_fit_curvature(points, analysis, r, zero_curvature(points.rows()), fit_options);
+    fill_table(settings, input_points, rank, vcm, analysis, fit.normals, nullptr, output);
     return output;
   }
 
@@ -216,20 +233,35 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   const double threshold =
       settings.threshold > 0.0 ? settings.threshold : threshold_for_angle(settings.min_angle * std::numbers::pi / 180.0);
   const double corner_threshold = corner_threshold_for_angle(angle_for_threshold(threshold));
-  if (settings.threshold > 0.0)
+  // docs/method.md, "Sharp edges": Proposition 7.1 needs r well below R; with R <= r the faces'
+  // cells dominate and the tests read their axes instead.
+  const FeatureMeasure measure = R <= r ? FeatureMeasure::CellAxes : FeatureMeasure::VoronoiCovariance;
+  if (measure == FeatureMeasure::CellAxes) {
+    const double angle = angle_for_threshold(threshold);
+    std::fprintf(stderr,
+                 "[vcm] sharp features from the cells' axes at r and r/2 (R <= r): creases of external angle >= %.4g deg "
+                 "(threshold %.4g on (l2-l3)/sum), corners %.4g on l3/sum%s\n",
+                 angle * 180.0 / std::numbers::pi, axis_threshold_for_angle(angle), axis_corner_threshold_for_angle(angle),
+                 settings.edges_only ? ", edges only" : "");
+  } else if (settings.threshold > 0.0)
     std::fprintf(stderr, "[vcm] threshold T = %.6g (creases of external angle >= %.4g deg), corner threshold %.6g%s\n",
                  threshold, angle_for_threshold(threshold) * 180.0 / std::numbers::pi, corner_threshold,
                  settings.edges_only ? ", edges only" : "");
   else
     std::fprintf(stderr, "[vcm] threshold T = %.6g (from --min-angle %.4g deg), corner threshold %.6g%s\n", threshold,
                  settings.min_angle, corner_threshold, settings.edges_only ? ", edges only" : "");
-  const Curvature curvatures = curvature(points, vcm, analysis, r,
-                                         {.kernel = kernel, .neighbor_count = settings.neighbor_count, .threads = settings.threads});
+  const Curvature ratio_curvatures =
+      curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = settings.neighbor_count, .threads = settings.threads});
+  HeightFit fit = height_fit_curvature(points, analysis, r, ratio_curvatures, fit_options);
+  if (settings.curvature == "vcm") fit.curvature = ratio_curvatures;
+  const Curvature& curvatures = fit.curvature;
   output.features = features(points, vcm, analysis, r,
                              {.threshold = threshold,
                               .edges_only = settings.edges_only,
                               .kernel = kernel,
                               .neighbor_count = settings.neighbor_count,
+                              .measure = measure,
+                              .min_angle = angle_for_threshold(threshold),
                               .threads = settings.threads});
   std::fprintf(stderr, "[vcm] curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points\n",
                seconds_since(start), static_cast<long long>(output.features.edge.sum()),
@@ -241,7 +273,7 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   flags.edge_directions = flags.edge_directions(rank, Eigen::all).eval();
   flags.edge_scores = flags.edge_scores(rank).eval();
   flags.border_samples = flags.border_samples(rank).eval();
-  fill_table(settings, input_points, rank, vcm, analysis, &curvatures, output);
+  fill_table(settings, input_points, rank, vcm, analysis, fit.normals, &curvatures, output);
   return output;
 }
 

@@ -235,6 +235,82 @@ double corner_threshold_for_angle(double external_angle) {
   return (1.0 - c) * (2.0 + c) / 6.0;
 }
 
+double axis_threshold_for_angle(double external_angle) {
+  check_angle(external_angle);
+  // (1 − f) u₋u₋ᵀ + f u₊u₊ᵀ has eigenvalues ½(1 ± √(1 − 4f(1 − f) sin²α)) (trace 1). The disc
+  // beyond a chord at distance r/2 from the centre: θ = 2π/3, f = (θ − sin θ)/(2π).
+  const double theta = 2.0 * kPi / 3.0;
+  const double f = (theta - std::sin(theta)) / (2.0 * kPi);
+  const double s = std::sin(external_angle);
+  return 0.5 * (1.0 - std::sqrt(1.0 - 4.0 * f * (1.0 - f) * s * s));
+}
+
+double axis_corner_threshold_for_angle(double external_angle) {
+  check_angle(external_angle);
+  // Unit normals at angle β from the axis, spread evenly around it: the mean of ωωᵀ has
+  // eigenvalues cos²β and ½ sin²β twice.
+  const double s = std::sin(0.5 * external_angle);
+  return 0.5 * s * s;
+}
+
+namespace {
+
+// The rank-one part λ₁ m mᵀ of each cell's covariance (m its own axis): what the cell says of
+// the normal direction, without its cross-section.
+CovarianceList cell_axes(const CovarianceList& vcm, int threads) {
+  CovarianceList axes(vcm.size());
+  detail::for_each_index(vcm.size(), threads, nullptr, [&](std::size_t k) {
+    const Eigen::SelfAdjointEigenSolver<Covariance> solver(vcm[k]);
+    const Eigen::Vector3d m = solver.eigenvectors().col(2);
+    axes[k] = std::max(0.0, solver.eigenvalues()[2]) * m * m.transpose();
+  });
+  return axes;
+}
+
+// FeatureMeasure::CellAxes, steps 2 and 3 (features.h): the convolved cell axes at r and r/2,
+// without the border samples' cells (their cells open into the plane of the surface, and their
+// axes lie in it).
+void cell_axis_features(const Points& points, const CovarianceList& vcm, double convolution_radius,
+                        const FeatureOptions& options, Features& result) {
+  CovarianceList axes = cell_axes(vcm, options.threads);
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    if (result.border_samples[i] != 0) axes[static_cast<std::size_t>(i)].setZero();
+  // Knn: half the radius holds a quarter of the samples.
+  const CovarianceList at_r = convolve(points, axes, convolution_radius,
+                                       {.kernel = options.kernel, .neighbor_count = options.neighbor_count,
+                                        .threads = options.threads});
+  const CovarianceList at_half = convolve(points, axes, 0.5 * convolution_radius,
+                                          {.kernel = options.kernel,
+                                           .neighbor_count = std::max(1, options.neighbor_count / 4),
+                                           .threads = options.threads});
+  const double crease_threshold = axis_threshold_for_angle(options.min_angle);
+  const double corner_threshold = axis_corner_threshold_for_angle(options.min_angle);
+  // l1 ≥ l2 ≥ l3 of m, and its e3.
+  const auto shares = [](const Covariance& m, Eigen::Vector3d* e3) {
+    const Eigen::SelfAdjointEigenSolver<Covariance> solver(m);
+    const Eigen::Vector3d l = solver.eigenvalues().reverse();
+    if (e3 != nullptr) *e3 = solver.eigenvectors().col(0);
+    const double total = l.sum();
+    // (crease share, cone share)
+    return total > 0.0 ? Eigen::Vector2d((l[1] - l[2]) / total, l[2] / total) : Eigen::Vector2d::Zero();
+  };
+  detail::for_each_index(static_cast<std::size_t>(points.rows()), options.threads, nullptr, [&](std::size_t k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    Eigen::Vector3d e3;
+    const Eigen::Vector2d full = shares(at_r[k], &e3);
+    const Eigen::Vector2d half = shares(at_half[k], nullptr);
+    if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
+    result.edge_directions.row(i) = e3.transpose();
+    result.edge_scores[i] = full[0];
+    const bool crease = full[0] >= crease_threshold && half[0] >= options.scale_ratio * full[0];
+    const bool corner = full[1] >= corner_threshold && half[1] >= options.scale_ratio * full[1];
+    result.corner[i] = corner ? 1 : 0;
+    result.edge[i] = crease || (corner && !options.edges_only) ? 1 : 0;
+  });
+}
+
+}  // namespace
+
 Features features(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
                   double convolution_radius, const FeatureOptions& options) {
   const Eigen::Index count = points.rows();
@@ -253,6 +329,9 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     throw std::invalid_argument("corner_threshold must be >= 0, got " + std::to_string(options.corner_threshold));
   if (!(options.border_gap > 0.0 && options.border_gap <= 2.0 * kPi))
     throw std::invalid_argument("border_gap must be in (0, 2π], got " + std::to_string(options.border_gap));
+  if (!(options.scale_ratio >= 0.0 && options.scale_ratio <= 1.0))
+    throw std::invalid_argument("scale_ratio must be in [0, 1], got " + std::to_string(options.scale_ratio));
+  if (options.measure == FeatureMeasure::CellAxes) check_angle(options.min_angle);
   detail::check_threads(options.threads);
   const double corner_threshold = options.corner_threshold > 0.0
                                       ? options.corner_threshold
@@ -303,6 +382,11 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
       tree->within_radius(points.row(i).transpose(), convolution_radius, neighbors);
       for (const Neighbor& neighbor : neighbors) result.boundary[neighbor.index] = 1;
     }
+  }
+
+  if (options.measure == FeatureMeasure::CellAxes) {
+    cell_axis_features(points, vcm, convolution_radius, options, result);
+    return result;
   }
 
   // Step 2: in the band, the convolved VCM without the border samples' cells.

@@ -33,6 +33,32 @@ namespace vcm {
 /// @throws std::invalid_argument unless 0 < α ≤ π
 [[nodiscard]] double corner_threshold_for_angle(double external_angle);
 
+/// The edge threshold on the cell-axis measure (FeatureMeasure::CellAxes) for creases of external
+/// angle ≥ α: at a point of B(p, r) ∩ S whose ball holds a fraction f of the far face, the axes'
+/// covariance is (1 − f) u₋u₋ᵀ + f u₊u₊ᵀ, whose middle share is ½(1 − √(1 − 4f(1 − f) sin²α));
+/// f = 0.1955 is the fraction at distance r/2 from the crease line (the disc beyond a chord at
+/// half its radius), so every point within r/2 of a crease of angle ≥ α scores at least this.
+/// 30° gives 0.0410. @throws std::invalid_argument unless 0 < α ≤ π
+[[nodiscard]] double axis_threshold_for_angle(double external_angle);
+
+/// The corner threshold on the cell-axis measure: l3/(l1+l2+l3) of a cone of normals of half-angle
+/// α/2 spread evenly around its axis, ½ sin²(α/2) (30°: 0.0335). The weakest corner whose creases
+/// all have angle ≥ α has at least this spread. @throws std::invalid_argument unless 0 < α ≤ π
+[[nodiscard]] double axis_corner_threshold_for_angle(double external_angle);
+
+/// Which matrix the sharp-feature tests read (docs/method.md, "Sharp edges, corners and open
+/// borders").
+enum class FeatureMeasure {
+  /// The convolved VCM itself (§7.2), for R well above r, where Proposition 7.1 holds: the
+  /// cells of the crease's samples are wedges of radius R and dominate.
+  VoronoiCovariance,
+  /// The convolved rank-one parts λ₁(V(q)) m_q m_qᵀ of the cells (m_q the axis of q's own cell),
+  /// for R ≤ r, where the faces' cells dominate and each cell's finite cross-section (≈ δ²/R² of
+  /// its moment, δ the spacing) would otherwise score like a crease everywhere. Two scales: a
+  /// crease's score is the same at r and r/2, a smooth bend's falls by 4 (it grows like κ²r²).
+  CellAxes,
+};
+
 /// Per-point feature flags, one row per point.
 struct Features {
   Eigen::VectorXi edge;      //!< #P: 1 on a sharp edge (a crease, never an open border)
@@ -61,6 +87,13 @@ struct FeatureOptions {
   double border_gap = 0.75 * std::numbers::pi;
   Kernel kernel = Kernel::Ball;  //!< the kernel `analysis` was convolved with
   int neighbor_count = 50;       //!< k, for Kernel::Knn only
+  FeatureMeasure measure = FeatureMeasure::VoronoiCovariance;  //!< see FeatureMeasure
+  /// CellAxes only: the external angle α (radians) that sets its two thresholds
+  /// (axis_threshold_for_angle, axis_corner_threshold_for_angle); `threshold` is not used then.
+  double min_angle = std::numbers::pi / 6;
+  /// CellAxes only: a crease (corner) keeps at least this share of its score at r/2; a smooth bend
+  /// keeps about ¼, a crease at distance x < r/4 from p more than 0.7 (docs/method.md).
+  double scale_ratio = 0.6;
   int threads = 0;               //!< 0 = all cores; results do not depend on it
 };
 
@@ -71,6 +104,12 @@ struct FeatureOptions {
 /// 2. The VCM is re-convolved without the cells of the border samples (their Voronoi cells open
 ///    into the plane of the surface, a half-disc of radius R that scores like a crease of angle π).
 ///    Off the boundary band this is exactly the matrix of `analysis`.
+/// With FeatureMeasure::CellAxes, steps 2 and 3 read the convolved cell axes A_r and A_{r/2}
+/// instead (the same border handling): with a = (l2 − l3)/Σ (a crease: the isotropic spread of
+/// noisy axes cancels in the difference) and c = l3/Σ of A_r, a_h and c_h those of A_{r/2},
+///      crease = a ≥ axis_threshold_for_angle(min_angle) and a_h ≥ scale_ratio · a,
+///      corner = c ≥ axis_corner_threshold_for_angle(min_angle) and c_h ≥ scale_ratio · c,
+///      edge   = crease, or corner unless edges_only; edge direction = e3 of A_r.
 /// 3. On that matrix, with l1 ≥ l2 ≥ l3 and Σ = l1+l2+l3:
 ///      edge   = l2/Σ ≥ T (and, with edges_only, l2/l3 ≥ edge_ratio),
 ///      corner = l2/Σ ≥ T and l3/Σ ≥ corner_threshold (a sharp point whose normal cone is wide

@@ -1,0 +1,58 @@
+// include/vcm/estimate/height_fit_curvature.h — principal curvatures from a quadric fitted to the
+// samples of B(p, r) in the frame of the VCM's normal (docs/method.md, "Principal curvatures").
+//
+// In: the cloud, its eigen-analysis (the convolved VCM's normal e1 at every point) and r.
+// Out: a Curvature (curvature.h) per point. The VCM gives the frame, which it estimates robustly
+// (§5), and the fit the second-order term, which eq. 6.10 reads only through κ² r²/4 of an
+// eigenvalue ratio, a small number that noise and the cells' finite cross-sections bias.
+#pragma once
+
+#include "vcm/covariance/convolve.h"
+#include "vcm/estimate/analyze.h"
+#include "vcm/estimate/curvature.h"
+#include "vcm/types.h"
+
+namespace vcm {
+
+/// Options of height_fit_curvature(); the defaults live here and nowhere else.
+struct HeightFitOptions {
+  Kernel kernel = Kernel::Ball;  //!< Ball and Hat fit over B(p, r); Knn over the k nearest samples
+  int neighbor_count = 50;       //!< k, for Kernel::Knn only
+  /// At most this many samples enter one fit: beyond it, an evenly strided subset of B(p, r)
+  /// (in the k-d tree's order, so a function of the cloud's order: the pipeline sorts the cloud
+/// first), which keeps the radius, and so the bias, and bounds the cost on dense clouds.
+  int max_fit_points = 256;
+  int threads = 0;  //!< 0 = all cores; results do not depend on it
+};
+
+/// The fit's results: the curvatures, and the normal of the fitted graph at p.
+struct HeightFit {
+  Curvature curvature;  //!< k1 ≥ k2 ≥ 0, d1, d2, mean_abs_curvature
+  /// #P by 3: the unit normal (−h_u t₁ − h_v t₂ + n)/√(1 + |∇h|²) of the fitted graph above p, on
+  /// the side of analysis's normal n; n itself where the fit is undetermined. It removes the
+  /// O(κr) tilt of an averaged normal where B(p, r) ∩ S is one-sided (open borders) or curved
+  /// unevenly, which no covariance of B(p, r) can.
+  Points normals;
+};
+
+/// At each point p, with the frame (t₁, t₂, n) of analysis (n = e1, t₁ = e2, t₂ = e3), the
+/// least-squares height function h(u, v) = c + a₁u + a₂v + ½(A u² + 2B uv + C v²) of the samples
+/// q of B(p, r) (u, v, h the coordinates of q − p in that frame); the principal curvatures are
+/// the generalised eigenvalues of the graph's second fundamental form Hess h/√(1 + |∇h|²) against
+/// its first fundamental form I + ∇h∇hᵀ at (0, 0), the principal directions their eigenvectors
+/// lifted onto the graph. Magnitudes k1 ≥ k2 ≥ 0 are reported, as the VCM estimator does; d1 is
+/// projected on the plane of n, d2 = n × d1.
+/// Fewer than 6 samples or a singular fit (collinear samples) give the eigenvalue-ratio value of
+/// `fallback` for that point (the caller passes curvature()'s result, or zeros).
+///
+/// @param[in] points              #P by 3
+/// @param[in] analysis            analyze(points, convolve(points, vcm, r, ...)): the frames
+/// @param[in] convolution_radius  r > 0, the radius of the fit (ignored by Kernel::Knn)
+/// @param[in] fallback            #P rows, used where the fit is not determined
+/// @param[in] options             kernel, subsampling, threads
+/// @throws std::invalid_argument naming the parameter if sizes differ, r <= 0 (Ball, Hat),
+///         k < 6 (Knn) or max_fit_points < 6
+[[nodiscard]] HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
+                                             const Curvature& fallback, const HeightFitOptions& options = {});
+
+}  // namespace vcm

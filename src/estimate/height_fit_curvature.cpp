@@ -1,0 +1,130 @@
+// src/estimate/height_fit_curvature.cpp — see the header.
+#include "vcm/estimate/height_fit_curvature.h"
+
+#include "common/parallel.h"
+#include "vcm/spatial/kd_tree.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace vcm {
+namespace {
+
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+// The principal curvatures (signed, by the graph's upward normal) and unit directions of the
+// quadric height function of `samples` about p in the frame (t1, t2, n); false if undetermined.
+struct FitResult {
+  Eigen::Vector2d gradient;  // (h_u, h_v) at (0, 0)
+  Eigen::Vector2d curvatures;
+  Eigen::Vector3d directions[2];
+};
+
+bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t stride,
+                 const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
+                 const Eigen::Vector3d& n, double scale, FitResult& result) {
+  // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
+  // of order one whatever the units.
+  Matrix6d normal_matrix = Matrix6d::Zero();
+  Vector6d right = Vector6d::Zero();
+  int used = 0;
+  for (std::size_t k = 0; k < samples.size(); k += stride) {
+    const Eigen::Vector3d offset = (points.row(samples[k].index).transpose() - p) / scale;
+    const double u = offset.dot(t1), v = offset.dot(t2), h = offset.dot(n);
+    const Vector6d basis(1.0, u, v, u * u, u * v, v * v);
+    normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(basis);
+    right += h * basis;
+    ++used;
+  }
+  if (used < 6) return false;
+  const Matrix6d full = normal_matrix.selfadjointView<Eigen::Lower>();
+  // Collinear or coplanar-in-(u, v) samples leave the quadric undetermined.
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> spectrum(full, Eigen::EigenvaluesOnly);
+  if (!(spectrum.eigenvalues()[0] > 1e-10 * spectrum.eigenvalues()[5])) return false;
+  const Vector6d c = full.ldlt().solve(right);
+  // h = c0 + c1 u + c2 v + c3 u² + c4 uv + c5 v² in scaled units: the gradient is dimensionless,
+  // the Hessian is divided by `scale` once to return to the input units.
+  const Eigen::Vector2d gradient(c[1], c[2]);
+  Eigen::Matrix2d hessian;
+  hessian << 2.0 * c[3], c[4], c[4], 2.0 * c[5];
+  hessian /= scale;
+  const Eigen::Matrix2d first_form = Eigen::Matrix2d::Identity() + gradient * gradient.transpose();
+  const Eigen::Matrix2d second_form = hessian / std::sqrt(1.0 + gradient.squaredNorm());
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> shape(second_form, first_form);
+  if (shape.info() != Eigen::Success) return false;
+  result.gradient = gradient;
+  result.curvatures = shape.eigenvalues();
+  for (int j = 0; j < 2; ++j) {
+    const Eigen::Vector2d x = shape.eigenvectors().col(j);
+    // The parameter direction x lifted onto the graph: x₀ (t1 + h_u n) + x₁ (t2 + h_v n).
+    result.directions[j] = (x[0] * (t1 + gradient[0] * n) + x[1] * (t2 + gradient[1] * n)).normalized();
+  }
+  return result.curvatures.allFinite();
+}
+
+}  // namespace
+
+HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
+                               const Curvature& fallback, const HeightFitOptions& options) {
+  const Eigen::Index count = points.rows();
+  if (analysis.normals.rows() != count || analysis.middle_directions.rows() != count ||
+      analysis.edge_directions.rows() != count)
+    throw std::invalid_argument("analysis: " + std::to_string(analysis.normals.rows()) + " rows for " +
+                                std::to_string(count) + " points");
+  if (fallback.k1.size() != count || fallback.k2.size() != count || fallback.d1.rows() != count ||
+      fallback.d2.rows() != count)
+    throw std::invalid_argument("fallback: " + std::to_string(fallback.k1.size()) + " rows for " +
+                                std::to_string(count) + " points");
+  if (options.kernel != Kernel::Knn && !(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
+    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
+  if (options.kernel == Kernel::Knn && options.neighbor_count < 6)
+    throw std::invalid_argument("neighbor_count must be >= 6 for a quadric fit, got " +
+                                std::to_string(options.neighbor_count));
+  if (options.max_fit_points < 6)
+    throw std::invalid_argument("max_fit_points must be >= 6, got " + std::to_string(options.max_fit_points));
+  detail::check_threads(options.threads);
+
+  HeightFit fitted{fallback, analysis.normals};
+  Curvature& result = fitted.curvature;
+  if (count == 0) return fitted;
+  const KdTree tree(points);
+  detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
+    thread_local std::vector<Neighbor> samples;
+    const auto i = static_cast<Eigen::Index>(k);
+    const Eigen::Vector3d p = points.row(i).transpose();
+    double scale = convolution_radius;
+    if (options.kernel == Kernel::Knn) {
+      tree.nearest(p, options.neighbor_count, samples);
+      scale = std::sqrt(samples.back().squared_distance);
+    } else {
+      tree.within_radius(p, convolution_radius, samples);
+    }
+    if (!(scale > 0.0)) return;
+    const std::size_t stride =
+        (samples.size() + static_cast<std::size_t>(options.max_fit_points) - 1) / static_cast<std::size_t>(options.max_fit_points);
+    const Eigen::Vector3d n = analysis.normals.row(i).transpose();
+    const Eigen::Vector3d t1 = analysis.middle_directions.row(i).transpose();
+    const Eigen::Vector3d t2 = n.cross(t1);
+    FitResult fit;
+    if (!fit_quadric(points, samples, std::max<std::size_t>(1, stride), p, t1, t2, n, scale, fit)) return;
+    const int larger = std::abs(fit.curvatures[0]) >= std::abs(fit.curvatures[1]) ? 0 : 1;
+    result.k1[i] = std::abs(fit.curvatures[larger]);
+    result.k2[i] = std::abs(fit.curvatures[1 - larger]);
+    Eigen::Vector3d d1 = fit.directions[larger] - fit.directions[larger].dot(n) * n;
+    d1 = d1.squaredNorm() > 0.0 ? d1.normalized() : t1;
+    result.d1.row(i) = d1.transpose();
+    result.d2.row(i) = n.cross(d1).transpose();
+    result.mean_abs_curvature[i] = result.k1[i] + result.k2[i];
+    fitted.normals.row(i) = (n - fit.gradient[0] * t1 - fit.gradient[1] * t2).normalized().transpose();
+  });
+  return fitted;
+}
+
+}  // namespace vcm
