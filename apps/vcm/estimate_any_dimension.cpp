@@ -176,10 +176,19 @@ void spatial_table(const Points& points, const CovarianceList& vcm, double r, co
   for (const char* name : {"ex", "ey", "ez"}) columns.push_back({name});
   columns.push_back({"corner", true});
   columns.push_back({"boundary", true});
-  table.resize(points.rows(), 25);
-  table << points, analysis.normals, analysis.eigenvalues, analysis.edge_scores, curvatures.k1, curvatures.k2,
+  // --raw-vcm: the Monte-Carlo V(p) itself (eq. 2.1, unconvolved), named and ordered as the exact
+  // pipeline writes it (estimate_pipeline.cpp, fill_table): the upper triangle, row by row.
+  if (settings.raw_vcm)
+    for (const char* name : {"vxx", "vxy", "vxz", "vyy", "vyz", "vzz"}) columns.push_back({name});
+  table.resize(points.rows(), static_cast<Eigen::Index>(columns.size()));
+  table.leftCols(25) << points, analysis.normals, analysis.eigenvalues, analysis.edge_scores, curvatures.k1, curvatures.k2,
       curvatures.d1, curvatures.d2, curvatures.mean_abs_curvature, flags.edge.cast<double>(), flags.edge_directions,
       flags.corner.cast<double>(), flags.boundary.cast<double>();
+  if (settings.raw_vcm)
+    for (Eigen::Index i = 0; i < points.rows(); ++i) {
+      const Covariance& v = vcm[static_cast<std::size_t>(i)];
+      table.row(i).segment(25, 6) << v(0, 0), v(0, 1), v(0, 2), v(1, 1), v(1, 2), v(2, 2);
+    }
   std::fprintf(stderr, "[vcm] %lld edge, %lld corner, %lld boundary points\n", static_cast<long long>(flags.edge.sum()),
                static_cast<long long>(flags.corner.sum()), static_cast<long long>(flags.boundary.sum()));
 }
@@ -204,7 +213,7 @@ void any_dimension_table(const PointsNd& points, const CovarianceListNd& vcm, do
 void add_any_dimension_options(CLI::App& command, AnyDimensionSettings& settings) {
   command.add_option("--method", settings.method,
                      "V(p) of eq. 2.1: exact (D = 2, 3), monte-carlo (rays with a control variate, any D), "
-                     "monte-carlo-paper (the paper's Fig. 3, any D)")
+                     "monte-carlo-paper (the paper's Fig. 3, any D); in 3D each writes --raw-vcm's vxx .. vzz")
       ->check(CLI::IsMember({"exact", "monte-carlo", "monte-carlo-paper"}))->capture_default_str();
   command.add_option("--samples", settings.samples,
                      "monte-carlo: certified rays per point (default 256); monte-carlo-paper: steps N (default 1000 x #points)")
@@ -212,7 +221,8 @@ void add_any_dimension_options(CLI::App& command, AnyDimensionSettings& settings
   command.add_option("--seed", settings.seed, "Seed of the Monte-Carlo methods (same output for any --threads)")
       ->capture_default_str();
   command.add_option("--dimension", settings.dimension,
-                     "D: read the first D coordinates (2: x y; > 3: a .csv with columns x0..x{D-1})")
+                     "D: read the first D coordinates (2: x y; > 3: a .csv with columns x0..x{D-1}); "
+                     "--raw-vcm and --edges-only need D = 3 (usage error otherwise)")
       ->check(CLI::Range(2, 16))->capture_default_str();
 }
 
@@ -226,8 +236,12 @@ int run_estimate_any_dimension(const std::string& input, const std::string& outp
   if (any.dimension > 3 && any.method == "exact")
     throw std::invalid_argument("--method exact is available for --dimension 2 and 3; use monte-carlo or monte-carlo-paper");
   if (settings.robust_neighbors > 0) throw std::invalid_argument("--robust is available with --method exact --dimension 3 only");
-  if (any.dimension != 3 && (settings.raw_vcm || settings.edges_only))
-    throw std::invalid_argument("--raw-vcm and --edges-only are available with --dimension 3 only");
+  // The six columns vxx .. vzz are 3D names (conventions.md); no D-dimensional naming is defined.
+  if (any.dimension != 3 && settings.raw_vcm)
+    throw std::invalid_argument("--raw-vcm (vxx vxy vxz vyy vyz vzz) is available with --dimension 3 only, not --dimension " +
+                                std::to_string(any.dimension));
+  if (any.dimension != 3 && settings.edges_only)
+    throw std::invalid_argument("--edges-only is available with --dimension 3 only, not --dimension " + std::to_string(any.dimension));
   const auto start = std::chrono::steady_clock::now();
   const auto thread_limit = limit_threads(settings.threads);
   const PointsNd points = read_points(input, any.dimension);

@@ -3,8 +3,10 @@
 //
 // In: the parsed estimate options plus --method, --samples, --seed, --dimension. Out: one row per
 // input point written to the output file. D = 2: x y nx ny l1 l2 k edge_score corner (exact VCM by
-// default). D = 3 with a Monte-Carlo method: the columns of the exact pipeline. D > 3: x0.. n0..
-// l1..lD edge_score (Monte-Carlo only), read from a CSV with columns x0..x{D−1}.
+// default). D = 3 with a Monte-Carlo method: the columns of the exact pipeline, with --raw-vcm also
+// vxx vxy vxz vyy vyz vzz (the Monte-Carlo V(p), unconvolved). D > 3: x0.. n0.. l1..lD edge_score
+// (Monte-Carlo only), read from a CSV with columns x0..x{D−1}. --raw-vcm and --edges-only with
+// D ≠ 3: usage error (exit 1) naming the option.
 #pragma once
 
 #include "estimate_pipeline.h"
