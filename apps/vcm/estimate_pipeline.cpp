@@ -9,6 +9,7 @@
 #include "vcm/estimate/curvature.h"
 #include "vcm/estimate/default_radii.h"
 #include "vcm/estimate/height_fit_curvature.h"
+#include "vcm/spatial/kd_tree.h"
 #include "vcm/spatial/spatial_order.h"
 
 #include <tbb/blocked_range.h>
@@ -145,7 +146,8 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   command.add_option("--robust", settings.robust_neighbors,
                      "delta-VCM: distance to the measure of the K nearest samples instead of the nearest one, "
-                     "against outliers (K >= 2; about 200x slower; default: off)")
+                     "against outliers (K >= 2, e.g. 30; measured 1.5-5x the plain run's time, docs/benchmarks.md \"Outliers\"; "
+                     "default: off)")
       ->check(CLI::Range(2, 1000));
   command.add_option("-j,--threads", settings.threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
@@ -176,6 +178,47 @@ PointCloud read_input_cloud(const std::string& input) {
 }
 
 namespace {
+
+// docs/method.md, "Warnings": below ~15 samples per ball the eigen-analysis and the fit average
+// too little (a 3,000-point sphere with r = 0.1 holds ~7). Sampled, as suggest_radii does.
+constexpr double kFewestMeanNeighbours = 15.0;
+
+void warn_if_sparse(const Points& points, double convolution_radius, Kernel kernel) {
+  if (kernel == Kernel::Knn || points.rows() == 0) return;
+  const KdTree tree(points);
+  const Eigen::Index samples = std::min<Eigen::Index>(1000, points.rows());
+  std::vector<Neighbor> found;
+  double total = 0.0;
+  for (Eigen::Index k = 0; k < samples; ++k) {
+    tree.within_radius(points.row(k * points.rows() / samples).transpose(), convolution_radius, found);
+    total += static_cast<double>(found.size());
+  }
+  const double mean = total / static_cast<double>(samples);
+  if (mean < kFewestMeanNeighbours)
+    std::fprintf(stderr,
+                 "[vcm] warning: B(p, r) holds %.1f points on average (r = %.6g), fewer than %.0f: normals, curvatures "
+                 "and edges will be noisy; raise -r (the default r holds ~50)\n",
+                 mean, convolution_radius, kFewestMeanNeighbours);
+}
+
+// Most of a cloud on a crease or a border means the radii do not fit it (noise above R/10, r
+// below the spacing, or a cloud of scattered points), not that the surface is all edges.
+void warn_if_mostly_features(const Features& flags) {
+  const auto count = static_cast<double>(flags.edge.size());
+  if (count == 0.0) return;
+  const double edge_share = flags.edge.cast<double>().sum() / count;
+  const double boundary_share = flags.boundary.cast<double>().sum() / count;
+  if (edge_share > 0.5)
+    std::fprintf(stderr,
+                 "[vcm] warning: %.0f%% of the points are flagged as sharp edges: r is probably too small for the "
+                 "spacing or the noise (raise -r), or use --min-angle to ask for sharper creases only\n",
+                 100.0 * edge_share);
+  if (boundary_share > 0.5)
+    std::fprintf(stderr,
+                 "[vcm] warning: %.0f%% of the points are flagged as open border: B(p, r) is too sparse to surround "
+                 "them (raise -r)\n",
+                 100.0 * boundary_share);
+}
 
 Curvature zero_curvature(Eigen::Index count) {
   return Curvature{Eigen::VectorXd::Zero(count), Eigen::VectorXd::Zero(count), Points::Zero(count, 3),
@@ -210,6 +253,7 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   const Kernel kernel = kernel_named(settings.kernel);
   std::fprintf(stderr, "[vcm] R = %.6g, r = %.6g, kernel = %s%s\n", R, r, settings.kernel.c_str(),
                kernel == Kernel::Knn ? (", k = " + std::to_string(settings.neighbor_count)).c_str() : "");
+  warn_if_sparse(points, r, kernel);
 
   const CovarianceList vcm = voronoi_covariance(settings, points, R, r);
   std::fprintf(stderr, "[vcm] voronoi covariance done (%.2f s)\n", seconds_since(start));
@@ -266,6 +310,7 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   std::fprintf(stderr, "[vcm] curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points\n",
                seconds_since(start), static_cast<long long>(output.features.edge.sum()),
                static_cast<long long>(output.features.corner.sum()), static_cast<long long>(output.features.boundary.sum()));
+  warn_if_mostly_features(output.features);
   Features& flags = output.features;  // into input order, as the table
   flags.edge = flags.edge(rank).eval();
   flags.corner = flags.corner(rank).eval();

@@ -267,43 +267,58 @@ CovarianceList cell_axes(const CovarianceList& vcm, int threads) {
   return axes;
 }
 
-// FeatureMeasure::CellAxes, steps 2 and 3 (features.h): the convolved cell axes at r and r/2,
-// without the border samples' cells (their cells open into the plane of the surface, and their
-// axes lie in it).
-void cell_axis_features(const Points& points, const CovarianceList& vcm, double convolution_radius,
-                        const FeatureOptions& options, Features& result) {
+// The convolved cell axes A_r and A_{r/2} (features.h), without the border samples' cells (their
+// cells open into the plane of the surface, and their axes lie in it).
+struct AxisMeasures {
+  CovarianceList at_r, at_half;
+};
+
+AxisMeasures axis_measures(const Points& points, const CovarianceList& vcm, double convolution_radius,
+                           const FeatureOptions& options, const Eigen::VectorXi& border_samples) {
   CovarianceList axes = cell_axes(vcm, options.threads);
   for (Eigen::Index i = 0; i < points.rows(); ++i)
-    if (result.border_samples[i] != 0) axes[static_cast<std::size_t>(i)].setZero();
+    if (border_samples[i] != 0) axes[static_cast<std::size_t>(i)].setZero();
+  AxisMeasures measures;
+  measures.at_r = convolve(points, axes, convolution_radius,
+                           {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
   // Knn: half the radius holds a quarter of the samples.
-  const CovarianceList at_r = convolve(points, axes, convolution_radius,
-                                       {.kernel = options.kernel, .neighbor_count = options.neighbor_count,
-                                        .threads = options.threads});
-  const CovarianceList at_half = convolve(points, axes, 0.5 * convolution_radius,
-                                          {.kernel = options.kernel,
-                                           .neighbor_count = std::max(1, options.neighbor_count / 4),
-                                           .threads = options.threads});
+  measures.at_half = convolve(points, axes, 0.5 * convolution_radius,
+                              {.kernel = options.kernel,
+                               .neighbor_count = std::max(1, options.neighbor_count / 4),
+                               .threads = options.threads});
+  return measures;
+}
+
+// (a, c) = ((l2 − l3)/Σ, l3/Σ) of m (l1 ≥ l2 ≥ l3), and its e3 if asked.
+Eigen::Vector2d axis_shares(const Covariance& m, Eigen::Vector3d* e3) {
+  const Eigen::SelfAdjointEigenSolver<Covariance> solver(m);
+  const Eigen::Vector3d l = solver.eigenvalues().reverse();
+  if (e3 != nullptr) *e3 = solver.eigenvectors().col(0);
+  const double total = l.sum();
+  return total > 0.0 ? Eigen::Vector2d((l[1] - l[2]) / total, l[2] / total) : Eigen::Vector2d::Zero();
+}
+
+// A share that holds at r/2: a crease or a corner, not a smooth bend (features.h).
+bool scale_invariant(double at_r, double at_half, double threshold, double ratio) {
+  return at_r >= threshold && at_half >= ratio * at_r;
+}
+
+// FeatureMeasure::CellAxes, steps 2 and 3 (features.h).
+void cell_axis_features(const Points& points, const CovarianceList& vcm, double convolution_radius,
+                        const FeatureOptions& options, Features& result) {
+  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, result.border_samples);
   const double crease_threshold = axis_threshold_for_angle(options.min_angle);
   const double corner_threshold = axis_corner_threshold_for_angle(options.min_angle);
-  // l1 ≥ l2 ≥ l3 of m, and its e3.
-  const auto shares = [](const Covariance& m, Eigen::Vector3d* e3) {
-    const Eigen::SelfAdjointEigenSolver<Covariance> solver(m);
-    const Eigen::Vector3d l = solver.eigenvalues().reverse();
-    if (e3 != nullptr) *e3 = solver.eigenvectors().col(0);
-    const double total = l.sum();
-    // (crease share, cone share)
-    return total > 0.0 ? Eigen::Vector2d((l[1] - l[2]) / total, l[2] / total) : Eigen::Vector2d::Zero();
-  };
   detail::for_each_index(static_cast<std::size_t>(points.rows()), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     Eigen::Vector3d e3;
-    const Eigen::Vector2d full = shares(at_r[k], &e3);
-    const Eigen::Vector2d half = shares(at_half[k], nullptr);
+    const Eigen::Vector2d full = axis_shares(axes.at_r[k], &e3);
+    const Eigen::Vector2d half = axis_shares(axes.at_half[k], nullptr);
     if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
     result.edge_directions.row(i) = e3.transpose();
     result.edge_scores[i] = full[0];
-    const bool crease = full[0] >= crease_threshold && half[0] >= options.scale_ratio * full[0];
-    const bool corner = full[1] >= corner_threshold && half[1] >= options.scale_ratio * full[1];
+    const bool crease = scale_invariant(full[0], half[0], crease_threshold, options.scale_ratio);
+    const bool corner = scale_invariant(full[1], half[1], corner_threshold, options.scale_ratio);
     result.corner[i] = corner ? 1 : 0;
     result.edge[i] = crease || (corner && !options.edges_only) ? 1 : 0;
   });
@@ -399,6 +414,11 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
                            {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
   }
 
+  // Where B(p, r) holds more than one crease (near a vertex) the faces' normals span all three
+  // directions: the cells' axes say so even where the VCM's l3 is small (features.h).
+  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, result.border_samples);
+  const double axis_corner_threshold = axis_corner_threshold_for_angle(angle_for_threshold(options.threshold));
+
   // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3.
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
@@ -417,9 +437,13 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     // §7.1.1: a corner is a sharp point whose normal cone is wide across too (l3 large). The cone
     // test alone is weaker than the edge test (corner_threshold_for_angle(α) ≈ α²/16 < α²/12), and
     // on smooth parts l2 ≈ l3 both carry the curvature and the cells' cross-sections.
-    result.corner[i] = sharp && l[2] / total >= corner_threshold ? 1 : 0;
-    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large.
-    const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
+    const Eigen::Vector2d axis_full = axis_shares(axes.at_r[k], nullptr);
+    const Eigen::Vector2d axis_half = axis_shares(axes.at_half[k], nullptr);
+    const bool several_creases = scale_invariant(axis_full[1], axis_half[1], axis_corner_threshold, options.scale_ratio);
+    const bool corner = sharp && (l[2] / total >= corner_threshold || several_creases);
+    result.corner[i] = corner ? 1 : 0;
+    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large, and one crease only.
+    const bool edge = sharp && (!options.edges_only || (l[1] >= options.edge_ratio * std::max(0.0, l[2]) && !corner));
     result.edge[i] = edge ? 1 : 0;
   });
   return result;

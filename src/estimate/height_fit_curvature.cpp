@@ -27,20 +27,17 @@ struct FitResult {
   Eigen::Vector3d directions[2];
 };
 
-bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t stride,
-                 const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
-                 const Eigen::Vector3d& n, double scale, FitResult& result) {
-  // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
-  // of order one whatever the units.
+// Weighted least squares of h over the basis (1, u, v, u², uv, v²); false if undetermined.
+bool solve_quadric(const std::vector<Eigen::Vector3d>& coordinates, const std::vector<double>& weights, Vector6d& c) {
   Matrix6d normal_matrix = Matrix6d::Zero();
   Vector6d right = Vector6d::Zero();
   int used = 0;
-  for (std::size_t k = 0; k < samples.size(); k += stride) {
-    const Eigen::Vector3d offset = (points.row(samples[k].index).transpose() - p) / scale;
-    const double u = offset.dot(t1), v = offset.dot(t2), h = offset.dot(n);
+  for (std::size_t k = 0; k < coordinates.size(); ++k) {
+    if (weights[k] <= 0.0) continue;
+    const double u = coordinates[k][0], v = coordinates[k][1], h = coordinates[k][2];
     const Vector6d basis(1.0, u, v, u * u, u * v, v * v);
-    normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(basis);
-    right += h * basis;
+    normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(basis, weights[k]);
+    right += weights[k] * h * basis;
     ++used;
   }
   if (used < 6) return false;
@@ -48,7 +45,50 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std
   // Collinear or coplanar-in-(u, v) samples leave the quadric undetermined.
   const Eigen::SelfAdjointEigenSolver<Matrix6d> spectrum(full, Eigen::EigenvaluesOnly);
   if (!(spectrum.eigenvalues()[0] > 1e-10 * spectrum.eigenvalues()[5])) return false;
-  const Vector6d c = full.ldlt().solve(right);
+  c = full.ldlt().solve(right);
+  return c.allFinite();
+}
+
+// Tukey's biweight constant: 95% efficiency on Gaussian residuals, zero weight beyond 4.685 MADs.
+constexpr double kBiweight = 4.685;
+constexpr int kReweightings = 3;
+
+bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t stride,
+                 const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
+                 const Eigen::Vector3d& n, double scale, FitResult& result) {
+  // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
+  // of order one whatever the units.
+  thread_local std::vector<Eigen::Vector3d> coordinates;
+  thread_local std::vector<double> weights, residuals;
+  coordinates.clear();
+  for (std::size_t k = 0; k < samples.size(); k += stride) {
+    const Eigen::Vector3d offset = (points.row(samples[k].index).transpose() - p) / scale;
+    coordinates.emplace_back(offset.dot(t1), offset.dot(t2), offset.dot(n));
+  }
+  weights.assign(coordinates.size(), 1.0);
+  Vector6d c;
+  if (!solve_quadric(coordinates, weights, c)) return false;
+  // Iteratively reweighted: samples far from the fitted graph (outliers, the far face of a crease
+  // that p does not lie on) lose their weight, Gaussian noise keeps 95% efficiency.
+  residuals.resize(coordinates.size());
+  for (int round = 0; round < kReweightings; ++round) {
+    for (std::size_t k = 0; k < coordinates.size(); ++k) {
+      const double u = coordinates[k][0], v = coordinates[k][1];
+      residuals[k] = std::abs(coordinates[k][2] - (c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v));
+    }
+    weights = residuals;  // scratch for the median
+    const auto middle = weights.begin() + static_cast<std::ptrdiff_t>(weights.size() / 2);
+    std::nth_element(weights.begin(), middle, weights.end());
+    const double spread = 1.4826 * *middle;  // the MAD's Gaussian scale
+    if (!(spread > 1e-12)) break;            // an exact fit: nothing to reweight
+    for (std::size_t k = 0; k < coordinates.size(); ++k) {
+      const double t = residuals[k] / (kBiweight * spread);
+      weights[k] = t < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
+    }
+    Vector6d next;
+    if (!solve_quadric(coordinates, weights, next)) break;  // keep the previous fit
+    c = next;
+  }
   // h = c0 + c1 u + c2 v + c3 u² + c4 uv + c5 v² in scaled units: the gradient is dimensionless,
   // the Hessian is divided by `scale` once to return to the input units.
   const Eigen::Vector2d gradient(c[1], c[2]);

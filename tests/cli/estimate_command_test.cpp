@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include "vcm/estimate/default_radii.h"
+#include "vcm/estimate/features.h"
 #include "vcm/io/read_point_cloud.h"
 
 #include <Eigen/Core>
@@ -237,13 +238,24 @@ TEST_F(EstimateCommand, CurvatureAndFeatureFieldsFollowTheirDefinitions) {
 
 TEST_F(EstimateCommand, MinAngleSetsTheThreshold) {
   const std::string input = sphere_xyz(500);
-  const RunResult by_angle = run_vcm("estimate " + input + " -o " + (folder_ / "a.ply").string() + " --min-angle 10");
+  // R > r: the paper's test on the VCM (§7.2.1), T = (α − sin α)/(2α).
+  const RunResult by_angle =
+      run_vcm("estimate " + input + " -o " + (folder_ / "a.ply").string() + " -r 0.3 -R 0.6 --min-angle 10");
   ASSERT_EQ(by_angle.exit_code, 0) << by_angle.output;
-  EXPECT_NE(by_angle.output.find("threshold T = 0.00253"), std::string::npos) << by_angle.output;  // (α − sin α)/(2α)
-  const RunResult by_default = run_vcm("estimate " + input + " -o " + (folder_ / "b.ply").string() + " --edges-only");
+  EXPECT_NE(by_angle.output.find("threshold T = 0.00253"), std::string::npos) << by_angle.output;
+  const RunResult by_default =
+      run_vcm("estimate " + input + " -o " + (folder_ / "b.ply").string() + " -r 0.3 -R 0.6 --edges-only");
   ASSERT_EQ(by_default.exit_code, 0) << by_default.output;
   EXPECT_NE(by_default.output.find("threshold T = 0.0225352 (from --min-angle 30 deg)"), std::string::npos) << by_default.output;
   EXPECT_NE(by_default.output.find("edges only"), std::string::npos) << by_default.output;
+  // The default R <= r: the cells' axes, thresholds from the same angle (features.h).
+  const RunResult axes = run_vcm("estimate " + input + " -o " + (folder_ / "d.ply").string() + " --min-angle 10");
+  ASSERT_EQ(axes.exit_code, 0) << axes.output;
+  EXPECT_NE(axes.output.find("sharp features from the cells' axes at r and r/2 (R <= r): creases of external angle >= 10 deg"),
+            std::string::npos) << axes.output;
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "threshold %.4g on (l2-l3)/sum", vcm::axis_threshold_for_angle(10.0 * M_PI / 180.0));
+  EXPECT_NE(axes.output.find(expected), std::string::npos) << axes.output;
   EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --min-angle 10 --threshold 0.1").exit_code, 1);
   EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --min-angle 0").exit_code, 1);
   EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string() + " --threshold -1").exit_code, 1);
@@ -255,6 +267,9 @@ namespace {
 
 // --robust K runs the δ-VCM (robust_vcm.h) and keeps the output contract; with a quarter of the
 // points as outliers in the sphere's bounding box its normals on the sphere beat the plain run's.
+// Both runs write the normals of the reweighted quadric fit in their VCM's frame
+// (height_fit_curvature.h), which itself discards the outliers of B(p, r): both stay within 1.5°,
+// and the δ-VCM's frame still helps.
 TEST_F(EstimateCommand, RobustOptionResistsOutliers) {
   std::mt19937 generator(5);
   std::normal_distribution<double> normal;
@@ -288,7 +303,8 @@ TEST_F(EstimateCommand, RobustOptionResistsOutliers) {
   std::printf("[estimate --robust] 1600 sphere + 400 box outliers: mean normal error plain %.2f deg, --robust 20 %.2f deg\n",
               plain, robust);
   EXPECT_NE(robust_log.find("delta-VCM"), std::string::npos) << robust_log;
-  EXPECT_LT(robust, 0.75 * plain);
+  EXPECT_LT(robust, plain);
+  EXPECT_LT(plain, 1.5);
   EXPECT_EQ(run_vcm("estimate " + input + " -o " + (folder_ / "x.csv").string() + " --robust 1").exit_code, 1);
 }
 
