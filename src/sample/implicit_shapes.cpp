@@ -1,6 +1,6 @@
-// src/sample/implicit_shapes.cpp — the six implicit shapes of `vcm sample` (ellipsoid, tanglecube,
-// implicit torus, open cylinder, saddle, paraboloid): their equations, clipping boxes and border
-// curves, and their normalised samples with ground truth for sample_shape().
+// src/sample/implicit_shapes.cpp — the seven implicit shapes of `vcm sample` (ellipsoid, tanglecube,
+// implicit torus, open cylinder, saddle, paraboloid, cassini): their equations, clipping boxes and
+// border curves, and their normalised samples with ground truth for sample_shape().
 //
 // In: a shape, a count and a seed. Out: SurfacePoints scaled about the barycentre of the samples
 // so that the farthest one is at distance 1 (curvatures and border distances rescaled with them),
@@ -32,6 +32,9 @@ constexpr double kTorusA = 1.0, kTorusB = 0.4;
 // Open cylinder x² + y² = ρ², cut at |z| <= 1.2 ρ and x <= 0.6 ρ (a 254° sector, not a full tube,
 // so that the border has straight sides as well as arcs).
 constexpr double kCylinderRho = 1.0, kCylinderHalfHeight = 1.2, kCylinderCut = 0.6;
+// Cassini surface ((x − a)² + r²)((x + a)² + r²) = b⁴, r² = y² + z², revolved about the x axis:
+// with a < b < √2 a one closed peanut whose waist (x = 0, r² = b² − a²) is a ring of saddle points.
+constexpr double kCassiniA = 1.0, kCassiniB = 1.1;
 
 ImplicitSurface ellipsoid() {
   const Vector3 inverse_squares(1.0 / (kEllipsoidA * kEllipsoidA), 1.0 / (kEllipsoidB * kEllipsoidB),
@@ -132,6 +135,31 @@ ImplicitSurface paraboloid() {
   return surface;
 }
 
+/// ((x − a)² + r²)((x + a)² + r²) − b⁴ = (|x|² + a²)² − 4a²x² − b⁴, r² = y² + z²: negative inside
+/// (a⁴ − b⁴ < 0 at the origin), so ∇F points outward.
+ImplicitSurface cassini() {
+  const double a2 = kCassiniA * kCassiniA, b2 = kCassiniB * kCassiniB, b4 = b2 * b2;
+  const Matrix3 axial = Eigen::Vector3d(1.0, 0.0, 0.0).asDiagonal();
+  ImplicitSurface surface;
+  surface.value = [=](const Vector3& x) {
+    const double s = x.squaredNorm() + a2;
+    return s * s - 4.0 * a2 * x.x() * x.x() - b4;
+  };
+  surface.gradient = [=](const Vector3& x) -> Vector3 {
+    return 4.0 * (x.squaredNorm() + a2) * x - 8.0 * a2 * (axial * x);
+  };
+  surface.hessian = [=](const Vector3& x) -> Matrix3 {
+    return 8.0 * x * x.transpose() + 4.0 * (x.squaredNorm() + a2) * Matrix3::Identity() - 8.0 * a2 * axial;
+  };
+  // The profile r²(x) = √(b⁴ + 4a²x²) − x² − a² meets the axis at x² = a² + b² and is largest,
+  // r² = b⁴ / (4a²), at x² = a² − b⁴ / (4a²) (b < √2 a), so |x| <= √(a² + b²) ≈ 1.4866 and
+  // r <= b² / (2a) = 0.605; the box adds 0.1 on every side, as the torus's does.
+  const double reach = std::sqrt(a2 + b2), girth = b2 / (2.0 * kCassiniA);
+  surface.box_max = Vector3(reach, girth, girth) + Vector3::Constant(0.1);
+  surface.box_min = -surface.box_max;
+  return surface;
+}
+
 }  // namespace
 
 bool is_implicit_shape(Shape shape) {
@@ -142,6 +170,7 @@ bool is_implicit_shape(Shape shape) {
     case Shape::OpenCylinder:
     case Shape::Saddle:
     case Shape::Paraboloid:
+    case Shape::Cassini:
       return true;
     default:
       return false;
@@ -162,6 +191,8 @@ ImplicitSurface implicit_shape_surface(Shape shape) {
       return saddle();
     case Shape::Paraboloid:
       return paraboloid();
+    case Shape::Cassini:
+      return cassini();
     default:
       throw std::invalid_argument("implicit_shape_surface: not an implicit shape");
   }

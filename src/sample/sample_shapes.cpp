@@ -264,7 +264,8 @@ GroundTruthSample make_ground_truth(const std::vector<SurfacePoint>& surface,
 const std::vector<std::string>& shape_names() {
   static const std::vector<std::string> names = {
       "icosahedron", "cube", "sphere", "torus", "folded-rectangle", "sincos", "exp", "cylinder-planes",
-      "ellipsoid", "tanglecube", "implicit-torus", "open-cylinder", "saddle", "paraboloid"};
+      "ellipsoid", "tanglecube", "implicit-torus", "open-cylinder", "saddle", "paraboloid",
+      "cassini"};
   return names;
 }
 

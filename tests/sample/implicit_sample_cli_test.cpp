@@ -46,7 +46,8 @@ std::vector<std::vector<double>> csv_rows(const std::string& path, std::string& 
 }
 
 TEST_F(ImplicitSampleCommand, EveryImplicitShapeIsNormalisedToTheUnitBall) {
-  for (const char* shape : {"ellipsoid", "tanglecube", "implicit-torus", "open-cylinder", "saddle", "paraboloid"}) {
+  for (const char* shape :
+       {"ellipsoid", "tanglecube", "implicit-torus", "open-cylinder", "saddle", "paraboloid", "cassini"}) {
     SCOPED_TRACE(shape);
     const RunResult result = run_vcm(std::string("sample ") + shape + " -n 300 -o " + path("gt.csv"));
     ASSERT_EQ(result.exit_code, 0) << result.output;

@@ -1,5 +1,5 @@
 // tests/sample/implicit_surface_test.cpp — implicit_ground_truth() against closed forms (sphere,
-// cylinder, torus), the area-uniform shell sampler against known areas, and the six implicit
+// cylinder, torus), the area-uniform shell sampler against known areas, and the seven implicit
 // shapes of sample_shape() against equations, boxes, derivatives and curvature formulas written
 // here independently (finite differences, Goldman's formulas for K and H), plus the noise models.
 #include "vcm/sample/implicit_surface.h"
@@ -194,7 +194,7 @@ TEST(SampleImplicitSurface, BadSurfacesThrow) {
   EXPECT_THROW((void)sample_implicit_surface(missed, 1, 1), std::runtime_error);
 }
 
-// The six shapes, written out again here: F, the clipping box and the orientation of ∇F.
+// The seven shapes, written out again here: F, the clipping box and the orientation of ∇F.
 struct ShapeCase {
   Shape shape;
   Function value;
@@ -224,6 +224,13 @@ std::vector<ShapeCase> shape_cases() {
        Vector3(-1, -1, -0.6), Vector3(1, 1, 0.6), true},
       {Shape::Paraboloid, [=](const Vector3& x) { return x.z() - 0.5 * (square(x.x()) + square(x.y())); },
        Vector3(-1.1, -1.1, -0.1), Vector3(1.1, 1.1, 0.5), true},
+      // a = 1, b = 1.1: |x| <= √(a² + b²), √(y² + z²) <= b²/(2a) = 0.605, plus 0.1.
+      {Shape::Cassini,
+       [=](const Vector3& x) {
+         const double r2 = square(x.y()) + square(x.z());
+         return (square(x.x() - 1) + r2) * (square(x.x() + 1) + r2) - std::pow(1.1, 4);
+       },
+       -Vector3(std::sqrt(2.21) + 0.1, 0.705, 0.705), Vector3(std::sqrt(2.21) + 0.1, 0.705, 0.705), false},
   };
 }
 
@@ -411,6 +418,40 @@ TEST(ImplicitShapes, EllipsoidIsUniformByAreaAndObeysGaussBonnet) {
   const double mean = curvature_sum / count;
   const double error = std::sqrt((curvature_square_sum / count - mean * mean) / count);
   EXPECT_NEAR(mean * total, 4 * kPi, 4 * error * total);
+}
+
+TEST(ImplicitShapes, CassiniWaistIsASaddleOfTheSurfaceOfRevolution) {
+  // The profile of the Cassini surface about the x axis, ρ(x)² = g(x) = √(b⁴ + 4a²x²) − x² − a².
+  // At x = 0: ρ0 = √(b² − a²), ρ' = 0 (g'(0) = 0), and from (ρ²)'' = 2ρ'² + 2ρρ'' = g'',
+  // ρ''(0) = g''(0) / (2ρ0) with g''(0) = 4a²/b² − 2. A surface of revolution with outward normals
+  // has κ_meridian = −ρ''/(1 + ρ'²)^{3/2} = −ρ''(0) and κ_parallel = 1/(ρ √(1 + ρ'²)) = 1/ρ0.
+  const double a = 1.0, b = 1.1;
+  const double rho0 = std::sqrt(b * b - a * a);
+  const double rho_second = (4 * a * a / (b * b) - 2) / (2 * rho0);
+  const double meridian = -rho_second, parallel = 1 / rho0;  // −1.4247, +2.1822: K < 0
+  ASSERT_GT(std::abs(parallel), std::abs(meridian));
+  // The profile's second derivative by finite differences agrees (a check on the algebra).
+  const auto profile = [=](double x) {
+    return std::sqrt(std::sqrt(std::pow(b, 4) + 4 * a * a * x * x) - x * x - a * a);
+  };
+  const double h = 1e-4;
+  EXPECT_NEAR((profile(h) - 2 * profile(0) + profile(-h)) / (h * h), rho_second, 1e-6);
+
+  const ImplicitSurface surface = implicit_shape_surface(Shape::Cassini);
+  const Vector3 waist(0, rho0, 0);
+  EXPECT_NEAR(surface.value(waist), 0.0, 1e-14);
+  const ImplicitGroundTruth truth = implicit_ground_truth(surface, waist);
+  EXPECT_LT((truth.normal - Vector3::UnitY()).norm(), 1e-12);
+  EXPECT_NEAR(truth.k1, parallel, 1e-9);
+  EXPECT_NEAR(truth.k2, meridian, 1e-9);
+  EXPECT_LT(truth.k1 * truth.k2, 0.0);
+  expect_parallel(truth.d1, Vector3::UnitZ(), 1e-12);  // along the parallel circle
+  expect_parallel(truth.d2, Vector3::UnitX(), 1e-12);  // along the meridian
+  // The sample has both signs of K: saddles around the waist, convex caps at the ends.
+  const GroundTruthSample sample = sample_shape(Shape::Cassini, 3000, {.seed = 6});
+  const Eigen::ArrayXd gaussian = sample.curvatures.col(0).array() * sample.curvatures.col(1).array();
+  EXPECT_LT(gaussian.minCoeff(), 0.0);
+  EXPECT_GT(gaussian.maxCoeff(), 0.0);
 }
 
 TEST(ImplicitShapes, DeterministicForASeedAndNoBand) {

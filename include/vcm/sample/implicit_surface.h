@@ -4,7 +4,7 @@
 // In: an ImplicitSurface (F, ∇F, ∇²F as function objects, an axis-aligned clipping box, the
 // border curves of an open patch) and a point, or a point count and a seed. Out: the unit
 // normal, principal curvatures and directions at the point (ImplicitGroundTruth), #P by 3 points
-// on the surface, or the Euclidean distances of points to the border. The six implicit shapes of `vcm sample` (ellipsoid, tanglecube, ...) are
+// on the surface, or the Euclidean distances of points to the border. The seven implicit shapes of `vcm sample` (ellipsoid, tanglecube, ...) are
 // built on these: implicit_shape_surface() gives their definitions, sample_shape() the normalised
 // clouds with ground truth.
 //
@@ -110,8 +110,8 @@ inline constexpr double kImplicitShellHalfWidth = 1e-3;
 /// @return #P
 [[nodiscard]] Eigen::VectorXd border_distances(const ImplicitSurface& surface, const Points& points);
 
-/// True for the six implicit shapes of sample_shape(): Ellipsoid, Tanglecube, ImplicitTorus,
-/// OpenCylinder, Saddle, Paraboloid.
+/// True for the seven implicit shapes of sample_shape(): Ellipsoid, Tanglecube, ImplicitTorus,
+/// OpenCylinder, Saddle, Paraboloid, Cassini.
 [[nodiscard]] bool is_implicit_shape(Shape shape);
 
 /// The definition of an implicit shape before normalisation (equations and boxes in

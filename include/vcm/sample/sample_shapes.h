@@ -1,6 +1,6 @@
 // include/vcm/sample/sample_shapes.h — seeded test clouds of the paper's shapes, with the exact
 // ground truth of every point: normal, principal curvatures and directions, distance to the
-// nearest sharp edge and that edge's direction, distance to the open border. Also six implicit
+// nearest sharp edge and that edge's direction, distance to the open border. Also seven implicit
 // surfaces F = 0 (implicit_surface.h), normalised to the unit ball.
 //
 // In: a shape, a point count and SampleOptions. Out: a GroundTruthSample, one row per point, and
@@ -40,11 +40,12 @@ enum class Shape {
   OpenCylinder,   //!< x² + y² = 1 with |z| <= 1.2 and x <= 0.6 (open: a 254° sector)
   Saddle,         //!< z = (x² − y²)/2 over |x|, |y| <= 1 (open)
   Paraboloid,     //!< z = (x² + y²)/2 over x² + y² <= 1 (open)
+  Cassini,        //!< ((x − a)² + y² + z²)((x + a)² + y² + z²) = b⁴, a = 1, b = 1.1 (peanut, saddle waist)
 };
 
 /// Names as `vcm sample` spells them, in enum order: "icosahedron", "cube", "sphere", "torus",
 /// "folded-rectangle", "sincos", "exp", "cylinder-planes", "ellipsoid", "tanglecube",
-/// "implicit-torus", "open-cylinder", "saddle", "paraboloid".
+/// "implicit-torus", "open-cylinder", "saddle", "paraboloid", "cassini".
 [[nodiscard]] const std::vector<std::string>& shape_names();
 
 /// The shape called `name` (one of shape_names()), or nullopt.
@@ -117,7 +118,7 @@ struct GroundTruthSample {
 /// per coordinate) is drawn from a separate random stream, so the surface points do not depend on
 /// the noise.
 ///
-/// Implicit shapes (Ellipsoid … Paraboloid; equations and boxes in docs/ground_truth.md): after
+/// Implicit shapes (Ellipsoid … Paraboloid, Cassini; equations and boxes in docs/ground_truth.md): after
 /// sampling, the surface points are translated so that their barycentre b is the origin and
 /// scaled by 1/s, s = max |X − b| over the samples, so the farthest is at distance 1 (a single
 /// point: s = 1); curvatures are multiplied by s, boundary distances divided by s, normals and
