@@ -34,7 +34,10 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts", "experiments"))
 from vcm_ply import read_ply  # noqa: E402
 
-CLOSED = ["ellipsoid", "tanglecube", "implicit-torus"]
+CLOSED = ["ellipsoid", "cassini", "implicit-torus"]
+# Not in the default set: normalised, its radius of curvature falls below r = 0.1 on 12% of its
+# points (kr up to 1.7), where every ball estimator sees a crease; run it with --shapes tanglecube.
+STRESS = ["tanglecube"]
 OPEN = ["open-cylinder", "saddle", "paraboloid"]
 
 # The survey's means over its shapes at r = 0.1 (normals RMS in degrees, curvature RMSE), for the

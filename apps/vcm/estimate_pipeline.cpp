@@ -245,9 +245,16 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
     if (R <= 0.0) {
       // docs/method.md, "Default radii": a few sample spacings, the radius of ~50 samples, never
       // above r: the cells then see the samples around them and not across thin parts or borders.
-      R = std::min(r, suggested.convolution_radius);
-      std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: min(r, radius of ~50 samples); raise -R for "
-                           "noise above ~R/10 or outliers, see docs/method.md)\n", R);
+      if (settings.robust_neighbors > 0) {
+        // The δ-VCM integrates the distance to a measure over the offset: it needs R above the
+        // outliers' reach into B(p, r), and R = 2r is the setting docs/benchmarks.md measures.
+        R = 2.0 * r;
+        std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: 2 r, for --robust)\n", R);
+      } else {
+        R = std::min(r, suggested.convolution_radius);
+        std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: min(r, radius of ~50 samples); raise -R for "
+                             "noise above ~R/10 or outliers, see docs/method.md)\n", R);
+      }
     }
   }
   const Kernel kernel = kernel_named(settings.kernel);

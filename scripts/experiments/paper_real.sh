@@ -3,7 +3,7 @@
 # models) and Figs. 1 / 14 (sharp features of real models) on the meshes of /work/shared/data
 # (the paper's Horse, Max Planck, Caesar and Bimba scans are not available here): each mesh sampled
 # uniformly by area with 200k points (the issue's size) (`vcm sample MESH`), `vcm estimate` with its default radii
-# (r: B(p, r) holds ~50 points; R = 10 r) and threshold (--min-angle 30); for the CAD model the
+# (r: B(p, r) holds ~50 points; R = min(r, that radius) = r) and threshold (--min-angle 30); for the CAD model the
 # detected edges are scored against the mesh's sharp edges (dihedral angle > 30°).
 # Writes docs/experiments/paper_real.md, docs/figures/paper_fig9_curvature.png,
 # docs/figures/paper_fig14_features.png.

@@ -303,13 +303,71 @@ bool scale_invariant(double at_r, double at_half, double threshold, double ratio
   return at_r >= threshold && at_half >= ratio * at_r;
 }
 
+// Where B(p, r) holds edge points of more than one crease (near a vertex), e3 follows none of
+// them: the directions e3 e3ᵀ of the edge points of B(p, r) then no longer share one axis. An
+// edge point whose sum has largest-eigenvalue share below kOneCreaseShare is a corner, and no
+// edge with edges_only. Two creases meeting at 60° (the icosahedron) fall below it as soon as
+// the second holds 14% of the ball's edge points (λ = ½(1 + √(1 − 4w(1 − w)sin²θ))).
+constexpr double kOneCreaseShare = 0.85;
+
+void mark_several_creases(const Points& points, double convolution_radius, const FeatureOptions& options,
+                          Features& result) {
+  CovarianceList directions(static_cast<std::size_t>(points.rows()), Covariance::Zero());
+  bool any_edge = false;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    if (result.edge[i] == 0) continue;
+    any_edge = true;
+    const Eigen::Vector3d e3 = result.edge_directions.row(i).transpose();
+    directions[static_cast<std::size_t>(i)] = e3 * e3.transpose();
+  }
+  if (!any_edge) return;
+  const CovarianceList summed = convolve(points, directions, convolution_radius,
+                                         {.kernel = options.kernel, .neighbor_count = options.neighbor_count,
+                                          .threads = options.threads});
+  detail::for_each_index(static_cast<std::size_t>(points.rows()), options.threads, nullptr, [&](std::size_t k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    if (result.edge[i] == 0) return;
+    const Covariance& sum = summed[k];
+    const double total = sum.trace();
+    if (!(total > 0.0)) return;
+    const double largest = Eigen::SelfAdjointEigenSolver<Covariance>(sum, Eigen::EigenvaluesOnly).eigenvalues()[2];
+    if (largest / total >= kOneCreaseShare) return;
+    result.corner[i] = 1;
+    if (options.edges_only) result.edge[i] = 0;
+  });
+}
+
+// Hysteresis of the CellAxes crease test (features.h): the points within `reach` of a crease
+// core point that has at least kCoreSupport other core points within `support_radius`.
+constexpr int kCoreSupport = 3;
+
+std::vector<char> near_supported_core(const Points& points, const std::vector<char>& core, double support_radius,
+                                      double reach) {
+  std::vector<char> near(core.size(), 0);
+  const KdTree tree(points);
+  std::vector<Neighbor> found;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {  // sequential: no two threads write one flag
+    if (core[static_cast<std::size_t>(i)] == 0) continue;
+    tree.within_radius(points.row(i).transpose(), support_radius, found);
+    const auto support = std::count_if(found.begin(), found.end(), [&](const Neighbor& n) {
+      return n.index != i && core[static_cast<std::size_t>(n.index)] != 0;
+    });
+    if (support < kCoreSupport) continue;
+    tree.within_radius(points.row(i).transpose(), reach, found);
+    for (const Neighbor& n : found) near[static_cast<std::size_t>(n.index)] = 1;
+  }
+  return near;
+}
+
 // FeatureMeasure::CellAxes, steps 2 and 3 (features.h).
 void cell_axis_features(const Points& points, const CovarianceList& vcm, double convolution_radius,
                         const FeatureOptions& options, Features& result) {
   const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, result.border_samples);
   const double crease_threshold = axis_threshold_for_angle(options.min_angle);
   const double corner_threshold = axis_corner_threshold_for_angle(options.min_angle);
-  detail::for_each_index(static_cast<std::size_t>(points.rows()), options.threads, nullptr, [&](std::size_t k) {
+  const auto count = static_cast<std::size_t>(points.rows());
+  std::vector<char> core(count, 0), above(count, 0);
+  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     Eigen::Vector3d e3;
     const Eigen::Vector2d full = axis_shares(axes.at_r[k], &e3);
@@ -317,11 +375,20 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
     if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
     result.edge_directions.row(i) = e3.transpose();
     result.edge_scores[i] = full[0];
-    const bool crease = scale_invariant(full[0], half[0], crease_threshold, options.scale_ratio);
-    const bool corner = scale_invariant(full[1], half[1], corner_threshold, options.scale_ratio);
-    result.corner[i] = corner ? 1 : 0;
-    result.edge[i] = crease || (corner && !options.edges_only) ? 1 : 0;
+    above[k] = full[0] >= crease_threshold ? 1 : 0;
+    core[k] = scale_invariant(full[0], half[0], crease_threshold, options.scale_ratio) ? 1 : 0;
+    result.corner[i] = scale_invariant(full[1], half[1], corner_threshold, options.scale_ratio) ? 1 : 0;
   });
+  // The two-scale core is the band within ≈ r/4 of the crease line; the points of B(p, 3r/4) of a
+  // core point that pass the r test alone complete the band to ≈ r, where B(p, r) meets the
+  // crease (the band of the paper's test). Isolated core points (noise) do not spread.
+  const std::vector<char> near = near_supported_core(points, core, 0.5 * convolution_radius, 0.75 * convolution_radius);
+  for (std::size_t k = 0; k < count; ++k) {
+    const bool crease = core[k] != 0 || (near[k] != 0 && above[k] != 0);
+    const bool corner = result.corner[static_cast<Eigen::Index>(k)] != 0;
+    result.edge[static_cast<Eigen::Index>(k)] = crease || (corner && !options.edges_only) ? 1 : 0;
+  }
+  mark_several_creases(points, convolution_radius, options, result);
 }
 
 }  // namespace
@@ -414,11 +481,6 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
                            {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
   }
 
-  // Where B(p, r) holds more than one crease (near a vertex) the faces' normals span all three
-  // directions: the cells' axes say so even where the VCM's l3 is small (features.h).
-  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, result.border_samples);
-  const double axis_corner_threshold = axis_corner_threshold_for_angle(angle_for_threshold(options.threshold));
-
   // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3.
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
@@ -437,15 +499,13 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     // §7.1.1: a corner is a sharp point whose normal cone is wide across too (l3 large). The cone
     // test alone is weaker than the edge test (corner_threshold_for_angle(α) ≈ α²/16 < α²/12), and
     // on smooth parts l2 ≈ l3 both carry the curvature and the cells' cross-sections.
-    const Eigen::Vector2d axis_full = axis_shares(axes.at_r[k], nullptr);
-    const Eigen::Vector2d axis_half = axis_shares(axes.at_half[k], nullptr);
-    const bool several_creases = scale_invariant(axis_full[1], axis_half[1], axis_corner_threshold, options.scale_ratio);
-    const bool corner = sharp && (l[2] / total >= corner_threshold || several_creases);
+    const bool corner = sharp && l[2] / total >= corner_threshold;
     result.corner[i] = corner ? 1 : 0;
-    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large, and one crease only.
-    const bool edge = sharp && (!options.edges_only || (l[1] >= options.edge_ratio * std::max(0.0, l[2]) && !corner));
+    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large.
+    const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
     result.edge[i] = edge ? 1 : 0;
   });
+  mark_several_creases(points, convolution_radius, options, result);
   return result;
 }
 

@@ -114,6 +114,41 @@ TEST_F(EstimateCommand, PrintsDerivedRadii) {
   EXPECT_NE(result.output.find("offset radius R = "), std::string::npos) << result.output;
 }
 
+// The default R is min(r, the radius holding ~50 samples) (docs/method.md, "Default radii"):
+// r itself without -r, the 50-sample radius below a larger -r; 2r with --robust.
+TEST_F(EstimateCommand, DefaultOffsetRadiusIsTheSmallerOfRAndFiftySamples) {
+  const std::string input = sphere_xyz(3000);
+  const double fifty = vcm::suggest_radii(vcm::read_point_cloud(input).positions).convolution_radius;
+  const auto printed_R = [&](const std::string& options) {
+    const RunResult result = run_vcm("estimate " + input + " -o " + (folder_ / "out.ply").string() + " " + options);
+    EXPECT_EQ(result.exit_code, 0) << result.output;
+    const std::string key = "offset radius R = ";
+    const std::size_t at = result.output.find(key);
+    EXPECT_NE(at, std::string::npos) << result.output;
+    return at == std::string::npos ? 0.0 : std::stod(result.output.substr(at + key.size()));
+  };
+  EXPECT_NEAR(printed_R(""), fifty, 1e-5 * fifty);
+  EXPECT_NEAR(printed_R("-r " + std::to_string(3 * fifty)), fifty, 1e-5 * fifty);
+  EXPECT_NEAR(printed_R("-r " + std::to_string(0.5 * fifty)), 0.5 * fifty, 1e-5 * fifty);
+  EXPECT_NEAR(printed_R("-r " + std::to_string(fifty) + " --robust 10"), 2 * fifty, 1e-5 * fifty);
+}
+
+// The warnings say why the output is not to be trusted: a ball of a few points, or a cloud that
+// comes out mostly as sharp edges (here the paper's test with R just above r on a sparse sphere,
+// where every cell's cross-section scores like a crease); a well-sampled default run has none.
+TEST_F(EstimateCommand, WarnsOnSparseBallsAndMostlyEdgeOutput) {
+  const std::string input = sphere_xyz(3000);
+  const RunResult sparse = run_vcm("estimate " + input + " -o " + (folder_ / "a.ply").string() + " -r 0.06");
+  ASSERT_EQ(sparse.exit_code, 0) << sparse.output;
+  EXPECT_NE(sparse.output.find("warning: B(p, r) holds"), std::string::npos) << sparse.output;
+  const RunResult edges = run_vcm("estimate " + input + " -o " + (folder_ / "b.ply").string() + " -r 0.15 -R 0.16");
+  ASSERT_EQ(edges.exit_code, 0) << edges.output;
+  EXPECT_NE(edges.output.find("of the points are flagged as sharp edges"), std::string::npos) << edges.output;
+  const RunResult plain = run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string());
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_EQ(plain.output.find("warning"), std::string::npos) << plain.output;
+}
+
 // The radii are derived from the cloud in input order (the pipeline itself runs on a sorted
 // copy): the printed r is suggest_radii's on the file as read, which `vcm segment` also uses for
 // its μ. 3000 points, so that suggest_radii samples every third row.
@@ -234,6 +269,19 @@ TEST_F(EstimateCommand, CurvatureAndFeatureFieldsFollowTheirDefinitions) {
   EXPECT_NEAR(mean_k, 1.0, 0.05);  // unit sphere; the accuracy itself is tested in tests/estimate
   EXPECT_GT(edges, 0) << "T = 0.018 lies inside the spread of this sparse sphere's scores (cell cross-sections add ~0.008), so both values occur";
   EXPECT_LT(edges, 6000);
+}
+
+// A smooth closed surface at the defaults: no point is a sharp edge, a corner or a border.
+TEST_F(EstimateCommand, SmoothSphereHasNoFeaturesAtTheDefaults) {
+  const std::string output = (folder_ / "s.ply").string();
+  const RunResult result = run_vcm("estimate " + sphere_xyz(5000) + " -o " + output);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto c = read_columns(output);
+  double edges = 0, corners = 0, borders = 0;
+  for (std::size_t i = 0; i < c.at("edge").size(); ++i) edges += c.at("edge")[i], corners += c.at("corner")[i], borders += c.at("boundary")[i];
+  EXPECT_LT(edges, 0.01 * 5000) << result.output;
+  EXPECT_LT(corners, 0.01 * 5000);
+  EXPECT_LT(borders, 0.01 * 5000);
 }
 
 TEST_F(EstimateCommand, MinAngleSetsTheThreshold) {

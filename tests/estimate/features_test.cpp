@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <string>
 
 namespace vcm {
@@ -245,6 +246,115 @@ TEST(Features, CubeEdgesCornersAndEdgesOnly) {
   EXPECT_LT(all.boundary.sum(), 0.005 * points.rows());
 }
 
+// The cell-axis thresholds (features.h) from their models by quadrature: the fraction of a disc
+// beyond a chord at half its radius, and a ring of unit normals at α/2 from their axis.
+TEST(Features, AxisThresholdsAreTheirModels) {
+  const int steps = 200000;
+  double beyond = 0.0;  // area of {x > ½} in the unit disc, by strips
+  for (int k = 0; k < steps; ++k) {
+    const double x = 0.5 + (k + 0.5) * 0.5 / steps;
+    beyond += 2.0 * std::sqrt(1.0 - x * x) * 0.5 / steps;
+  }
+  const double f = beyond / kPi;
+  for (const double degrees : {10.0, 30.0, 60.0, 90.0}) {
+    const double alpha = radians(degrees);
+    const Eigen::Vector2d u(1.0, 0.0), v(std::cos(alpha), std::sin(alpha));
+    const Eigen::Matrix2d m = (1.0 - f) * u * u.transpose() + f * v * v.transpose();
+    const Eigen::Vector2d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(m).eigenvalues();
+    EXPECT_NEAR(axis_threshold_for_angle(alpha), l[0] / l.sum(), 1e-9) << degrees;
+    Covariance ring = Covariance::Zero();
+    for (int k = 0; k < 3600; ++k) {
+      const double phi = 2.0 * kPi * k / 3600;
+      const Eigen::Vector3d n(std::sin(alpha / 2) * std::cos(phi), std::sin(alpha / 2) * std::sin(phi), std::cos(alpha / 2));
+      ring += n * n.transpose() / 3600.0;
+    }
+    const Eigen::Vector3d c = Eigen::SelfAdjointEigenSolver<Covariance>(ring).eigenvalues();
+    EXPECT_NEAR(axis_corner_threshold_for_angle(alpha), c[0] / c.sum(), 1e-9) << degrees;
+  }
+  EXPECT_NEAR(axis_threshold_for_angle(radians(30.0)), 0.0410, 5e-5);
+}
+
+// The default regime R <= r (FeatureMeasure::CellAxes) on the cube: the creases' band found,
+// the faces left alone, the vertices corners; with edges only, no point near a vertex is an edge.
+TEST(Features, CellAxesCubeEdgesCornersAndFaces) {
+  const double R = 0.1, r = 0.1;
+  const Points points = testing::cube_surface_points(30000, 1.0, 3);
+  const CovarianceList vcm = compute_vcm(points, R);
+  const Analysis analysis = analyze(points, convolve(points, vcm, r));
+  const Features all = features(points, vcm, analysis, r, {.measure = FeatureMeasure::CellAxes});
+  const Features edges_only =
+      features(points, vcm, analysis, r, {.edges_only = true, .measure = FeatureMeasure::CellAxes});
+  int vertex = 0, vertex_corner = 0, vertex_edge_only = 0, edge = 0, edge_flag = 0, face = 0, face_flag = 0;
+  double direction = 0.0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    Eigen::Vector3d gap = (points.row(i).transpose().cwiseAbs() - Eigen::Vector3d::Ones()).cwiseAbs();
+    std::sort(gap.data(), gap.data() + 3);
+    const double to_edge = gap[1], to_vertex = std::hypot(gap[1], gap[2]);
+    if (to_vertex < 0.5 * r) ++vertex, vertex_corner += all.corner[i], vertex_edge_only += edges_only.edge[i];
+    if (to_edge < 0.5 * r && to_vertex > 2 * r) {
+      ++edge, edge_flag += all.edge[i];
+      Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+      Eigen::Index along = 0;
+      (1.0 - points.row(i).cwiseAbs().array()).maxCoeff(&along);
+      axis[along] = 1.0;
+      direction += std::acos(std::min(1.0, std::abs(all.edge_directions.row(i).dot(axis.transpose())))) * 180 / kPi;
+    }
+    if (to_edge > 1.5 * r) ++face, face_flag += all.edge[i] + all.corner[i];
+  }
+  EXPECT_EQ(vertex_corner, vertex);
+  EXPECT_EQ(vertex_edge_only, 0);
+  EXPECT_GE(edge_flag, 0.98 * edge) << edge_flag << " of " << edge;
+  EXPECT_EQ(face_flag, 0) << "of " << face;
+  EXPECT_LT(direction / edge, 2.0);
+}
+
+// A smooth surface is not flagged, clean or noisy, at the default radii: a torus whose tube
+// curvature 1/b = 2.5 gives κr = 0.25 to 0.4 (a bend the single-scale tests call a crease).
+TEST(Features, CellAxesSmoothTorusHasNoEdges) {
+  for (const double noise : {0.0, 0.005}) {
+    testing::SurfaceSample torus = testing::torus_sample(20000, 1.0, 0.4, 6);
+    std::mt19937 generator(8);
+    std::normal_distribution<double> gaussian(0.0, noise > 0.0 ? noise : 1.0);
+    if (noise > 0.0)
+      for (Eigen::Index i = 0; i < torus.positions.rows(); ++i)
+        torus.positions.row(i) += Eigen::RowVector3d(gaussian(generator), gaussian(generator), gaussian(generator));
+    const double r = 0.1, R = 0.1;  // B(p, r) holds ≈ 70 points
+    const CovarianceList vcm = compute_vcm(torus.positions, R);
+    const Analysis analysis = analyze(torus.positions, convolve(torus.positions, vcm, r));
+    const Features flags = features(torus.positions, vcm, analysis, r, {.measure = FeatureMeasure::CellAxes});
+    const Features paper = features(torus.positions, vcm, analysis, r);
+    EXPECT_LT(flags.edge.sum(), 0.01 * torus.positions.rows()) << "noise " << noise;
+    // The paper's test on the same matrices, for contrast: the cells' cross-sections flag them.
+    EXPECT_GT(paper.edge.sum(), 0.5 * torus.positions.rows()) << "noise " << noise;
+  }
+}
+
+// Near a vertex B(p, r) holds two or three creases and e3 follows none: those points are
+// corners, so with edges only the remaining edge points keep the direction of their crease.
+TEST(Features, SeveralCreasesMakeCorners) {
+  const double R = 0.5, r = 0.1;
+  const Points points = testing::cube_surface_points(30000, 1.0, 3);
+  const CovarianceList vcm = compute_vcm(points, R);
+  const Analysis analysis = analyze(points, convolve(points, vcm, r));
+  const Features edges_only = features(points, vcm, analysis, r, {.edges_only = true});
+  double worst = 0.0;
+  int near_vertex = 0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    if (edges_only.edge[i] == 0) continue;
+    Eigen::Vector3d gap = (points.row(i).transpose().cwiseAbs() - Eigen::Vector3d::Ones()).cwiseAbs();
+    std::sort(gap.data(), gap.data() + 3);
+    if (std::hypot(gap[1], gap[2]) > 2 * r || gap[1] > 0.5 * r) continue;
+    ++near_vertex;
+    Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+    Eigen::Index along = 0;
+    (1.0 - points.row(i).cwiseAbs().array()).maxCoeff(&along);
+    axis[along] = 1.0;
+    worst = std::max(worst, std::acos(std::min(1.0, std::abs(edges_only.edge_directions.row(i).dot(axis.transpose())))) * 180 / kPi);
+  }
+  EXPECT_GT(near_vertex, 100) << "the creases still reach towards the vertices";
+  EXPECT_LT(worst, 10.0);
+}
+
 TEST(Features, RejectsBadArguments) {
   const Points points = testing::sphere_points(4000, 1.0, 1);  // B(p, 0.2) holds ≈ 40 points
   const CovarianceList vcm = compute_vcm(points, 0.5);
@@ -254,6 +364,9 @@ TEST(Features, RejectsBadArguments) {
   EXPECT_THROW((void)features(points, vcm, analysis, 0.2, {.threshold = 0.0}), std::invalid_argument);
   EXPECT_THROW((void)features(points, vcm, analysis, 0.2, {.edge_ratio = 0.5}), std::invalid_argument);
   EXPECT_THROW((void)features(points, vcm, analysis, 0.2, {.border_gap = 7.0}), std::invalid_argument);
+  EXPECT_THROW((void)features(points, vcm, analysis, 0.2, {.scale_ratio = 1.5}), std::invalid_argument);
+  EXPECT_THROW((void)features(points, vcm, analysis, 0.2, {.measure = FeatureMeasure::CellAxes, .min_angle = 0.0}),
+               std::invalid_argument);
   // A closed sphere sampled densely: no border, and edge = (edge_score ≥ T) exactly.
   const Features f = features(points, vcm, analysis, 0.2);
   EXPECT_EQ(f.boundary.sum(), 0);

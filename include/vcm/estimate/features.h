@@ -65,7 +65,9 @@ struct Features {
   Eigen::VectorXi corner;    //!< #P: 1 on a corner (wide normal cone, §7.1.1); also an edge unless edges_only
   Eigen::VectorXi boundary;  //!< #P: 1 within r of a sample on an open border of the surface
   Points edge_directions;    //!< #P by 3: e3 (§7.2), unit; see features() for the boundary band
-  Eigen::VectorXd edge_scores;    //!< #P: l2/(l1+l2+l3) that `edge` was decided on
+  /// #P: the score `edge` was decided on: l2/(l1+l2+l3) of the VCM, or (l2 − l3)/Σ of the cells'
+  /// axes with FeatureMeasure::CellAxes
+  Eigen::VectorXd edge_scores;
   Eigen::VectorXi border_samples; //!< #P: 1 for the samples found on an open border
 };
 
@@ -104,19 +106,27 @@ struct FeatureOptions {
 /// 2. The VCM is re-convolved without the cells of the border samples (their Voronoi cells open
 ///    into the plane of the surface, a half-disc of radius R that scores like a crease of angle π).
 ///    Off the boundary band this is exactly the matrix of `analysis`.
-/// With FeatureMeasure::CellAxes, steps 2 and 3 read the convolved cell axes A_r and A_{r/2}
-/// instead (the same border handling): with a = (l2 − l3)/Σ (a crease: the isotropic spread of
-/// noisy axes cancels in the difference) and c = l3/Σ of A_r, a_h and c_h those of A_{r/2},
-///      crease = a ≥ axis_threshold_for_angle(min_angle) and a_h ≥ scale_ratio · a,
-///      corner = c ≥ axis_corner_threshold_for_angle(min_angle) and c_h ≥ scale_ratio · c,
-///      edge   = crease, or corner unless edges_only; edge direction = e3 of A_r.
 /// 3. On that matrix, with l1 ≥ l2 ≥ l3 and Σ = l1+l2+l3:
 ///      edge   = l2/Σ ≥ T (and, with edges_only, l2/l3 ≥ edge_ratio),
 ///      corner = l2/Σ ≥ T and l3/Σ ≥ corner_threshold (a sharp point whose normal cone is wide
 ///               in both directions; corner_threshold_for_angle(α) < threshold_for_angle(α), so
 ///               the cone test alone would fire first on smooth curved parts),
 ///      edge direction = e3.
-///    So edge = (analysis.edge_scores ≥ T) everywhere except in the boundary band.
+///    So edge = (analysis.edge_scores ≥ T) everywhere except in the boundary band, and except
+///    step 4.
+/// With FeatureMeasure::CellAxes, steps 2 and 3 read the convolved cell axes A_r and A_{r/2}
+/// instead (the same border handling): with a = (l2 − l3)/Σ (a crease: the isotropic spread of
+/// noisy axes cancels in the difference) and c = l3/Σ of A_r, a_h and c_h those of A_{r/2},
+///      core   = a ≥ axis_threshold_for_angle(min_angle) and a_h ≥ scale_ratio · a,
+///      crease = core, or a ≥ that threshold within 3r/4 of a core point that has at least 3
+///               other core points within r/2 (the core is the band within ≈ r/4 of the crease
+///               line; this completes it to the band where B(p, r) meets the crease, and leaves
+///               isolated noisy core points alone),
+///      corner = c ≥ axis_corner_threshold_for_angle(min_angle) and c_h ≥ scale_ratio · c,
+///      edge   = crease, or corner unless edges_only; edge direction = e3 of A_r.
+/// 4. Both measures: an edge point whose B(p, r) holds edge points of several creases (near a
+///    vertex: the sum of their e3 e3ᵀ has a largest-eigenvalue share below 0.9) is a corner, and
+///    no edge with edges_only: its e3 follows none of the creases.
 ///
 /// @param[in] points              #P by 3, the cloud that `vcm` belongs to
 /// @param[in] vcm                 #P matrices V(p) from compute_vcm (unconvolved)
