@@ -16,6 +16,7 @@
 #include "vcm/covariance/robust_vcm.h"
 #include "vcm/covariance/voronoi_covariance.h"
 #include "vcm/estimate/analyze.h"
+#include "vcm/estimate/height_fit_curvature.h"
 #include "vcm/estimate/default_radii.h"
 #include "vcm/sample/read_triangle_mesh.h"
 #include "vcm/sample/sample_mesh.h"
@@ -108,28 +109,42 @@ void run_shape(const std::string& name, const vcm::GroundTruthSample& sample, co
   const double r = vcm::suggest_radii(clean, settings.r_neighbors).convolution_radius, R = settings.offset_factor * r;
   std::printf("\n### %s, %lld points, R = %.4g, r = %.4g, delta-VCM k = %d (lattice r/%g), PCA k = %d\n\n", name.c_str(),
               static_cast<long long>(clean.rows()), R, r, settings.robust_k, settings.lattice, settings.pca_k);
-  std::printf("| outliers | plain VCM mean / 95th (deg) | delta-VCM mean / 95th | PCA mean / 95th | time plain / delta / PCA (s) |\n");
-  std::printf("|---|---|---|---|---|\n");
+  std::printf("| outliers | plain VCM e1 mean / 95th (deg) | delta-VCM e1 mean / 95th | plain VCM + fit "
+              "mean / 95th | delta-VCM + fit mean / 95th | PCA mean / 95th | time plain / delta / fit / PCA (s) |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
   std::vector<double> fractions{0.0};
   fractions.insert(fractions.end(), settings.fractions.begin(), settings.fractions.end());
   for (const double fraction : fractions) {
     const Points cloud = with_box_outliers(clean, fraction, 7);
     auto inlier_rows = [&](const Points& normals) -> Points { return normals.topRows(clean.rows()); };
-    Points plain, robust, pca;
+    Points plain, robust, pca, plain_fit, robust_fit;
+    vcm::Analysis plain_analysis, robust_analysis;
     const double plain_seconds = seconds_of([&] {
-      plain = vcm::analyze(cloud, vcm::convolve(cloud, vcm::compute_vcm(cloud, R), r)).normals;
+      plain_analysis = vcm::analyze(cloud, vcm::convolve(cloud, vcm::compute_vcm(cloud, R), r));
+      plain = plain_analysis.normals;
     });
     const double robust_seconds = seconds_of([&] {
       const vcm::CovarianceList measure =
           vcm::compute_robust_vcm(cloud, R, {.neighbor_count = settings.robust_k, .grid_spacing = r / settings.lattice});
-      robust = vcm::analyze(cloud, vcm::convolve(cloud, measure, r)).normals;
+      robust_analysis = vcm::analyze(cloud, vcm::convolve(cloud, measure, r));
+      robust = robust_analysis.normals;
     });
+    // The normals `vcm estimate` writes (height_fit_curvature.h): the reweighted quadric fit in
+    // each VCM's frame.
+    const auto n = cloud.rows();
+    const vcm::Curvature unused{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Points::Zero(n, 3), Points::Zero(n, 3),
+                                Eigen::VectorXd::Zero(n)};
+    const double fit_seconds = seconds_of([&] { plain_fit = vcm::height_fit_curvature(cloud, plain_analysis, r, unused).normals; });
+    robust_fit = vcm::height_fit_curvature(cloud, robust_analysis, r, unused).normals;
     const double pca_seconds = seconds_of([&] { pca = pca_normals(cloud, settings.pca_k); });
     const NormalErrors p = normal_errors(inlier_rows(plain), sample.normals, plain_seconds);
     const NormalErrors d = normal_errors(inlier_rows(robust), sample.normals, robust_seconds);
     const NormalErrors c = normal_errors(inlier_rows(pca), sample.normals, pca_seconds);
-    std::printf("| %g%% | %.2f / %.2f | %.2f / %.2f | %.2f / %.2f | %.1f / %.1f / %.1f |\n", 100.0 * fraction, p.mean,
-                p.percentile_95, d.mean, d.percentile_95, c.mean, c.percentile_95, p.seconds, d.seconds, c.seconds);
+    const NormalErrors pf = normal_errors(inlier_rows(plain_fit), sample.normals, fit_seconds);
+    const NormalErrors df = normal_errors(inlier_rows(robust_fit), sample.normals, fit_seconds);
+    std::printf("| %g%% | %.2f / %.2f | %.2f / %.2f | %.2f / %.2f | %.2f / %.2f | %.2f / %.2f | %.1f / %.1f / %.1f / %.1f |\n",
+                100.0 * fraction, p.mean, p.percentile_95, d.mean, d.percentile_95, pf.mean, pf.percentile_95, df.mean,
+                df.percentile_95, c.mean, c.percentile_95, p.seconds, d.seconds, pf.seconds, c.seconds);
     std::fflush(stdout);
   }
 }

@@ -273,7 +273,7 @@ TEST_F(EstimateCommand, CurvatureAndFeatureFieldsFollowTheirDefinitions) {
 
 // A smooth closed surface at the defaults: no point is a sharp edge, a corner or a border.
 TEST_F(EstimateCommand, SmoothSphereHasNoFeaturesAtTheDefaults) {
-  const std::string output = (folder_ / "s.ply").string();
+  const std::string output = (folder_ / "s.csv").string();
   const RunResult result = run_vcm("estimate " + sphere_xyz(5000) + " -o " + output);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const auto c = read_columns(output);

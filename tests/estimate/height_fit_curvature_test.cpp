@@ -60,6 +60,10 @@ TEST(HeightFitCurvature, SphereCurvaturesAndNormals) {
 }
 
 // A cylinder of radius 1: k1 = 1 along the circle, k2 = 0 along the axis; away from the open ends.
+// The circle's height h = x²/2 + x⁴/8 + … fitted by a quadric over the disc of radius r: the x⁴
+// term's least-squares projection on (1, x², y²) (disc moments E x² = r²/4, E x⁴ = r⁴/8,
+// E x²y² = r⁴/24, E x⁶ = 5r⁶/64, E x⁴y² = r⁶/64) adds 3r²/32 to the x² coefficient and nothing
+// to y²'s: k1 = κ(1 + (3/16)(κr)²), k2 = 0.
 TEST(HeightFitCurvature, CylinderCurvaturesAndDirections) {
   const double r = 0.25;
   const testing::SurfaceSample cylinder = testing::cylinder_sample(30000, 1.0, 1.5, 2);
@@ -74,7 +78,7 @@ TEST(HeightFitCurvature, CylinderCurvaturesAndDirections) {
     k2 += fit.curvature.k2[i];
     d1 += degrees_between(fit.curvature.d1.row(i).transpose(), cylinder.d1.row(i).transpose());
   }
-  EXPECT_NEAR(k1 / inner, 1.0, 0.01);
+  EXPECT_NEAR(k1 / inner, 1.0 + 3.0 / 16.0 * r * r, 0.003);
   EXPECT_LT(k2 / inner, 0.01);
   EXPECT_LT(d1 / inner, 0.5);
 }
