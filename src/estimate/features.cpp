@@ -363,8 +363,12 @@ std::vector<char> near_supported_core(const Points& points, const std::vector<ch
 
 // FeatureMeasure::CellAxes, steps 2 and 3 (features.h).
 void cell_axis_features(const Points& points, const CovarianceList& vcm, double convolution_radius,
-                        const FeatureOptions& options, Features& result) {
-  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, result.border_samples);
+                        const FeatureOptions& options, const Eigen::VectorXi& near_border, Features& result) {
+  // Not only the border samples' cells are left out but those of every sample within r/2 of one:
+  // with noise the second row's cells open partly past the border too, and their axes tilt
+  // towards it like a crease's (measured: every false crease of the noisy open patches lay within
+  // 0.04 of the border).
+  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, near_border);
   const double crease_threshold = axis_threshold_for_angle(options.min_angle);
   const double corner_threshold = axis_corner_threshold_for_angle(options.min_angle);
   const auto count = static_cast<std::size_t>(points.rows());
@@ -386,12 +390,16 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
   // core point that pass the r test alone complete the band to ≈ r, where B(p, r) meets the
   // crease (the band of the paper's test). Isolated core points (noise) do not spread.
   const std::vector<char> near = near_supported_core(points, core, 0.5 * convolution_radius, 0.75 * convolution_radius);
-  // Corners likewise: B(p, r/2) of a point near a vertex may miss the vertex.
+  // Corners likewise: B(p, r/2) of a point near a vertex may miss the vertex. And a corner is
+  // where creases meet: within r of a supported crease core. The axes' isotropic spread under
+  // noise is as scale-invariant as a corner's cone, and the crease test cancels it, the cone test
+  // cannot.
   const std::vector<char> near_corner =
       near_supported_core(points, corner_core, 0.5 * convolution_radius, 0.75 * convolution_radius);
+  const std::vector<char> near_crease = near_supported_core(points, core, 0.5 * convolution_radius, convolution_radius);
   for (std::size_t k = 0; k < count; ++k) {
     const bool crease = core[k] != 0 || (near[k] != 0 && above[k] != 0);
-    const bool corner = corner_core[k] != 0 || (near_corner[k] != 0 && cone_above[k] != 0);
+    const bool corner = near_crease[k] != 0 && (corner_core[k] != 0 || (near_corner[k] != 0 && cone_above[k] != 0));
     result.corner[static_cast<Eigen::Index>(k)] = corner ? 1 : 0;
     result.edge[static_cast<Eigen::Index>(k)] = crease || (corner && !options.edges_only) ? 1 : 0;
   }
@@ -459,6 +467,8 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
       },
       16);
   bool any_border = false;
+  // CellAxes: the samples within r/2 of a border sample, whose cells open partly past the border.
+  Eigen::VectorXi near_border = result.border_samples;
   {
     // The band: every point within r of a border sample. Marked from the border samples, which
     // are few, so closed surfaces pay nothing; sequential, so no two threads write one flag.
@@ -469,12 +479,16 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
       any_border = true;
       if (!tree) tree = std::make_unique<const KdTree>(points);
       tree->within_radius(points.row(i).transpose(), convolution_radius, neighbors);
-      for (const Neighbor& neighbor : neighbors) result.boundary[neighbor.index] = 1;
+      const double half_squared = 0.25 * convolution_radius * convolution_radius;
+      for (const Neighbor& neighbor : neighbors) {
+        result.boundary[neighbor.index] = 1;
+        if (neighbor.squared_distance <= half_squared) near_border[neighbor.index] = 1;
+      }
     }
   }
 
   if (options.measure == FeatureMeasure::CellAxes) {
-    cell_axis_features(points, vcm, convolution_radius, options, result);
+    cell_axis_features(points, vcm, convolution_radius, options, near_border, result);
     return result;
   }
 

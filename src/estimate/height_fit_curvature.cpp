@@ -53,7 +53,7 @@ bool solve_quadric(const std::vector<Eigen::Vector3d>& coordinates, const std::v
 constexpr double kBiweight = 4.685;
 constexpr int kReweightings = 3;
 
-bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t stride,
+bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t used,
                  const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
                  const Eigen::Vector3d& n, double scale, FitResult& result) {
   // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
@@ -61,7 +61,9 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std
   thread_local std::vector<Eigen::Vector3d> coordinates;
   thread_local std::vector<double> weights, residuals;
   coordinates.clear();
-  for (std::size_t k = 0; k < samples.size(); k += stride) {
+  // `used` of the samples, evenly strided: rows ⌊j · size / used⌋.
+  for (std::size_t j = 0; j < used; ++j) {
+    const std::size_t k = j * samples.size() / used;
     const Eigen::Vector3d offset = (points.row(samples[k].index).transpose() - p) / scale;
     coordinates.emplace_back(offset.dot(t1), offset.dot(t2), offset.dot(n));
   }
@@ -109,6 +111,19 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std
   return result.curvatures.allFinite();
 }
 
+// The median number of samples in B(p, r) over up to 1000 evenly spaced points (deterministic).
+int median_ball_count(const KdTree& tree, const Points& points, double radius) {
+  const Eigen::Index probes = std::min<Eigen::Index>(1000, points.rows());
+  std::vector<int> counts;
+  std::vector<Neighbor> found;
+  for (Eigen::Index k = 0; k < probes; ++k) {
+    tree.within_radius(points.row(k * points.rows() / probes).transpose(), radius, found);
+    counts.push_back(static_cast<int>(found.size()));
+  }
+  std::nth_element(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2), counts.end());
+  return counts[counts.size() / 2];
+}
+
 }  // namespace
 
 HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
@@ -135,6 +150,10 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
   Curvature& result = fitted.curvature;
   if (count == 0) return fitted;
   const KdTree tree(points);
+  // Where B(p, r) holds fewer samples than a typical ball (open borders, sparse parts), the fit
+  // takes that many nearest ones: a one-sided ball of half the samples would double the variance
+  // of the gradient at p, which sits at the edge of the fitted region there.
+  const int typical_count = options.kernel == Kernel::Knn ? 0 : median_ball_count(tree, points, convolution_radius);
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> samples;
     const auto i = static_cast<Eigen::Index>(k);
@@ -145,15 +164,18 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
       scale = std::sqrt(samples.back().squared_distance);
     } else {
       tree.within_radius(p, convolution_radius, samples);
+      if (static_cast<int>(samples.size()) < typical_count) {
+        tree.nearest(p, typical_count, samples);
+        scale = std::sqrt(samples.back().squared_distance);
+      }
     }
     if (!(scale > 0.0)) return;
-    const std::size_t stride =
-        (samples.size() + static_cast<std::size_t>(options.max_fit_points) - 1) / static_cast<std::size_t>(options.max_fit_points);
+    const std::size_t used = std::min(samples.size(), static_cast<std::size_t>(options.max_fit_points));
     const Eigen::Vector3d n = analysis.normals.row(i).transpose();
     const Eigen::Vector3d t1 = analysis.middle_directions.row(i).transpose();
     const Eigen::Vector3d t2 = n.cross(t1);
     FitResult fit;
-    if (!fit_quadric(points, samples, std::max<std::size_t>(1, stride), p, t1, t2, n, scale, fit)) return;
+    if (!fit_quadric(points, samples, used, p, t1, t2, n, scale, fit)) return;
     const int larger = std::abs(fit.curvatures[0]) >= std::abs(fit.curvatures[1]) ? 0 : 1;
     result.k1[i] = std::abs(fit.curvatures[larger]);
     result.k2[i] = std::abs(fit.curvatures[1 - larger]);

@@ -21,7 +21,7 @@ struct HeightFitOptions {
   /// At most this many samples enter one fit: beyond it, an evenly strided subset of B(p, r)
   /// (in the k-d tree's order, so a function of the cloud's order: the pipeline sorts the cloud
 /// first), which keeps the radius, and so the bias, and bounds the cost on dense clouds.
-  int max_fit_points = 256;
+  int max_fit_points = 512;
   int threads = 0;  //!< 0 = all cores; results do not depend on it
 };
 
@@ -42,7 +42,9 @@ struct HeightFit {
 /// its first fundamental form I + ∇h∇hᵀ at (0, 0), the principal directions their eigenvectors
 /// lifted onto the graph. Magnitudes k1 ≥ k2 ≥ 0 are reported, as the VCM estimator does; d1 is
 /// projected on the plane of n, d2 = n × d1.
-/// Fewer than 6 samples or a singular fit (collinear samples) give the eigenvalue-ratio value of
+/// Where B(p, r) holds fewer samples than the median ball (over up to 1000 evenly spaced points),
+/// the fit takes that many nearest samples instead, as at an open border, where a one-sided ball
+/// would double the gradient's variance. Fewer than 6 samples or a singular fit (collinear samples) give the eigenvalue-ratio value of
 /// `fallback` for that point (the caller passes curvature()'s result, or zeros).
 ///
 /// @param[in] points              #P by 3
