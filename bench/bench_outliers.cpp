@@ -16,6 +16,8 @@
 #include "vcm/covariance/robust_vcm.h"
 #include "vcm/covariance/voronoi_covariance.h"
 #include "vcm/estimate/analyze.h"
+#include "vcm/estimate/crease_normals.h"
+#include "vcm/estimate/features.h"
 #include "vcm/estimate/height_fit_curvature.h"
 #include "vcm/estimate/default_radii.h"
 #include "vcm/sample/read_triangle_mesh.h"
@@ -119,23 +121,32 @@ void run_shape(const std::string& name, const vcm::GroundTruthSample& sample, co
     auto inlier_rows = [&](const Points& normals) -> Points { return normals.topRows(clean.rows()); };
     Points plain, robust, pca, plain_fit, robust_fit;
     vcm::Analysis plain_analysis, robust_analysis;
+    vcm::CovarianceList plain_cells, robust_cells;
     const double plain_seconds = seconds_of([&] {
-      plain_analysis = vcm::analyze(cloud, vcm::convolve(cloud, vcm::compute_vcm(cloud, R), r));
+      plain_cells = vcm::compute_vcm(cloud, R);
+      plain_analysis = vcm::analyze(cloud, vcm::convolve(cloud, plain_cells, r));
       plain = plain_analysis.normals;
     });
     const double robust_seconds = seconds_of([&] {
-      const vcm::CovarianceList measure =
+      robust_cells =
           vcm::compute_robust_vcm(cloud, R, {.neighbor_count = settings.robust_k, .grid_spacing = r / settings.lattice});
-      robust_analysis = vcm::analyze(cloud, vcm::convolve(cloud, measure, r));
+      robust_analysis = vcm::analyze(cloud, vcm::convolve(cloud, robust_cells, r));
       robust = robust_analysis.normals;
     });
-    // The normals `vcm estimate` writes (height_fit_curvature.h): the reweighted quadric fit in
-    // each VCM's frame.
+    // The normals `vcm estimate` writes: the reweighted quadric fit in each VCM's frame
+    // (height_fit_curvature.h), then the edge points' refit on their own face (crease_normals.h),
+    // with the feature test the CLI picks for this R and r.
     const auto n = cloud.rows();
     const vcm::Curvature unused{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), Points::Zero(n, 3), Points::Zero(n, 3),
                                 Eigen::VectorXd::Zero(n)};
-    const double fit_seconds = seconds_of([&] { plain_fit = vcm::height_fit_curvature(cloud, plain_analysis, r, unused).normals; });
-    robust_fit = vcm::height_fit_curvature(cloud, robust_analysis, r, unused).normals;
+    const vcm::FeatureMeasure measure = R <= r ? vcm::FeatureMeasure::CellAxes : vcm::FeatureMeasure::VoronoiCovariance;
+    const auto cli_normals = [&](const vcm::CovarianceList& cells, const vcm::Analysis& analysis) {
+      const Points fitted = vcm::height_fit_curvature(cloud, analysis, r, unused).normals;
+      const vcm::Features flags = vcm::features(cloud, cells, analysis, r, {.measure = measure});
+      return vcm::crease_normals(cloud, fitted, flags.edge, r);
+    };
+    const double fit_seconds = seconds_of([&] { plain_fit = cli_normals(plain_cells, plain_analysis); });
+    robust_fit = cli_normals(robust_cells, robust_analysis);
     const double pca_seconds = seconds_of([&] { pca = pca_normals(cloud, settings.pca_k); });
     const NormalErrors p = normal_errors(inlier_rows(plain), sample.normals, plain_seconds);
     const NormalErrors d = normal_errors(inlier_rows(robust), sample.normals, robust_seconds);

@@ -6,6 +6,7 @@
 #include "vcm/covariance/robust_vcm.h"
 #include "vcm/covariance/voronoi_covariance.h"
 #include "vcm/estimate/analyze.h"
+#include "vcm/estimate/crease_normals.h"
 #include "vcm/estimate/curvature.h"
 #include "vcm/estimate/default_radii.h"
 #include "vcm/estimate/height_fit_curvature.h"
@@ -318,6 +319,8 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
                seconds_since(start), static_cast<long long>(output.features.edge.sum()),
                static_cast<long long>(output.features.corner.sum()), static_cast<long long>(output.features.boundary.sum()));
   warn_if_mostly_features(output.features);
+  // Edge points take the normal of the face they lie on (crease_normals.h).
+  fit.normals = crease_normals(points, fit.normals, output.features.edge, r, {.threads = settings.threads});
   Features& flags = output.features;  // into input order, as the table
   flags.edge = flags.edge(rank).eval();
   flags.corner = flags.corner(rank).eval();

@@ -358,8 +358,9 @@ TEST_F(EstimateCommand, RobustOptionResistsOutliers) {
 
 }  // namespace
 
-// --normals-only stops after the eigen-analysis: the core columns (and V(p) with --raw-vcm), with
-// the same values as the full run, which computes them the same way before going on.
+// --normals-only stops after the eigen-analysis and the fit: the core columns (and V(p) with
+// --raw-vcm), with the same values as the full run, which computes them the same way before
+// going on (the normals of edge points excepted).
 TEST_F(EstimateCommand, NormalsOnlyWritesTheCoreFieldsOfTheFullRun) {
   const std::string input = sphere_xyz(1500);
   const std::string full_output = (folder_ / "full.csv").string(), core_output = (folder_ / "core.csv").string();
@@ -374,9 +375,17 @@ TEST_F(EstimateCommand, NormalsOnlyWritesTheCoreFieldsOfTheFullRun) {
   EXPECT_EQ(core.output.find("curvatures and features"), std::string::npos) << core.output;
   const auto full_columns = read_columns(full_output), core_columns = read_columns(core_output);
   ASSERT_EQ(core_columns.size(), 16u);
+  // The full run refits the normals of its edge points on their own face (crease_normals.h);
+  // --normals-only, which finds no edges, writes the fit's normals there.
+  const std::vector<double>& edge = full_columns.at("edge");
   for (const auto& [name, values] : core_columns) {
     ASSERT_EQ(values.size(), 1500u) << name;
-    EXPECT_EQ(values, full_columns.at(name)) << name;
+    if (name == "nx" || name == "ny" || name == "nz") {
+      for (std::size_t i = 0; i < values.size(); ++i)
+        if (edge[i] == 0.0) EXPECT_EQ(values[i], full_columns.at(name)[i]) << name << " row " << i;
+    } else {
+      EXPECT_EQ(values, full_columns.at(name)) << name;
+    }
   }
   const std::string other = (folder_ / "other.csv").string();
   EXPECT_EQ(run_vcm("estimate " + input + " -o " + other + " --normals-only --threshold 0.1").exit_code, 1);
