@@ -1,6 +1,7 @@
 // src/estimate/crease_normals.cpp — see the header.
 #include "vcm/estimate/crease_normals.h"
 
+#include "common/biweight.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -16,7 +17,6 @@
 namespace vcm {
 namespace {
 
-constexpr double kBiweight = 4.685;  // Tukey's constant: 95% efficiency on Gaussian residuals
 constexpr int kReweightings = 5;
 constexpr std::size_t kStartSamples = 12;
 // A robust plane over a few samples tilts with whichever of them it rejects: below this many
@@ -92,15 +92,7 @@ Points crease_normals(const Points& points, const Points& normals, const Eigen::
     for (int round = 0; round < kReweightings; ++round) {
       for (std::size_t j = 0; j < coordinates.size(); ++j)
         residuals[j] = std::abs(coordinates[j][2] - (c[0] + c[1] * coordinates[j][0] + c[2] * coordinates[j][1]));
-      weights = residuals;  // scratch for the median
-      const auto middle = weights.begin() + static_cast<std::ptrdiff_t>(weights.size() / 2);
-      std::nth_element(weights.begin(), middle, weights.end());
-      const double spread = 1.4826 * *middle;
-      if (!(spread > 1e-12)) break;  // an exact plane: nothing to reweight
-      for (std::size_t j = 0; j < coordinates.size(); ++j) {
-        const double t = residuals[j] / (kBiweight * spread);
-        weights[j] = t < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
-      }
+      if (!detail::biweights(residuals, 1e-12, weights)) break;  // an exact plane: nothing to reweight
       Eigen::Vector3d next;
       if (!solve_plane(coordinates, weights, next)) break;
       c = next;

@@ -1,6 +1,7 @@
 // src/estimate/height_fit_curvature.cpp — see the header.
 #include "vcm/estimate/height_fit_curvature.h"
 
+#include "common/biweight.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -49,8 +50,6 @@ bool solve_quadric(const std::vector<Eigen::Vector3d>& coordinates, const std::v
   return c.allFinite();
 }
 
-// Tukey's biweight constant: 95% efficiency on Gaussian residuals, zero weight beyond 4.685 MADs.
-constexpr double kBiweight = 4.685;
 constexpr int kReweightings = 3;
 
 bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t used,
@@ -78,15 +77,7 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std
       const double u = coordinates[k][0], v = coordinates[k][1];
       residuals[k] = std::abs(coordinates[k][2] - (c[0] + c[1] * u + c[2] * v + c[3] * u * u + c[4] * u * v + c[5] * v * v));
     }
-    weights = residuals;  // scratch for the median
-    const auto middle = weights.begin() + static_cast<std::ptrdiff_t>(weights.size() / 2);
-    std::nth_element(weights.begin(), middle, weights.end());
-    const double spread = 1.4826 * *middle;  // the MAD's Gaussian scale
-    if (!(spread > 1e-12)) break;            // an exact fit: nothing to reweight
-    for (std::size_t k = 0; k < coordinates.size(); ++k) {
-      const double t = residuals[k] / (kBiweight * spread);
-      weights[k] = t < 1.0 ? (1.0 - t * t) * (1.0 - t * t) : 0.0;
-    }
+    if (!detail::biweights(residuals, 1e-12, weights)) break;  // an exact fit: nothing to reweight
     Vector6d next;
     if (!solve_quadric(coordinates, weights, next)) break;  // keep the previous fit
     c = next;

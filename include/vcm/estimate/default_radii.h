@@ -13,9 +13,9 @@ struct SuggestedRadii {
 
 /// The paper's guidance (§7.2.1): r such that B(p, r) holds about `neighbor_count` points — the
 /// median, over up to 1000 evenly spaced points, of the distance to the neighbor_count-th nearest
-/// neighbour (the point itself counted) — and R = offset_factor · r. R must stay below the
-/// one-sided reach of the surface (§7.2.1) and well above r for Proposition 7.1's O(r/R) term to
-/// be small; 10 balances both on scans and CAD parts. Deterministic (no randomness).
+/// neighbour (the point itself counted) — and R = offset_factor · r. `vcm estimate` uses the r
+/// and, as its default R, min(r_user, that r) (docs/method.md, "Default radii"); offset_factor
+/// serves the callers that want the paper's large-R regime. Deterministic (no randomness).
 ///
 /// @param[in] points          #P by 3, #P >= 2
 /// @param[in] neighbor_count  target number of points per convolution ball (default 50)
