@@ -52,7 +52,8 @@ std::function<int()> add_estimate_command(CLI::App& app) {
   // Only here: `vcm segment` needs the features. The feature options have nothing to set then.
   CLI::Option* normals_only = estimate->add_flag(
       "--normals-only", command->settings.normals_only,
-      "Stop after the eigen-analysis: write x y z nx ny nz l1 l2 l3 edge_score only (no curvatures, edges, corners, borders)");
+      "Stop after the eigen-analysis and the normals' fit: write x y z nx ny nz l1 l2 l3 edge_score only (no curvatures, "
+      "edges, corners, borders; edge points keep the fit's normal)");
   for (const char* feature_option : {"--threshold", "--min-angle", "--edges-only"})
     normals_only->excludes(estimate->get_option(feature_option));
   add_any_dimension_options(*estimate, command->any);

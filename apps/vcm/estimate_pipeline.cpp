@@ -140,9 +140,9 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
   command.add_option("--kernel", settings.kernel, "Convolution kernel: ball (eq. 2.2), hat (1-|x-p|/r), knn")
       ->check(CLI::IsMember({"ball", "hat", "knn"}))->capture_default_str();
   command.add_option("--curvature", settings.curvature,
-                     "Estimator of k1 k2 d1 d2: fit (a quadric over B(p,r) in the VCM's frame) or vcm (eq. 6.10's "
-                     "eigenvalue ratios)")
-      ->check(CLI::IsMember({"fit", "vcm"}))->capture_default_str();
+                     "Estimator of k1 k2 d1 d2: fit (a quadric over B(p,r) in the VCM's frame), vcm (eq. 6.10's "
+                     "eigenvalue ratios, robust where noise mixes close sheets), or auto: fit if R <= r, vcm if R > r")
+      ->check(CLI::IsMember({"auto", "fit", "vcm"}))->capture_default_str();
   command.add_option("-k,--k", settings.neighbor_count, "Neighbours summed by --kernel knn")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   command.add_option("--robust", settings.robust_neighbors,
@@ -244,14 +244,14 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
       std::fprintf(stderr, "[vcm] convolution radius r = %.6g (derived: B(p,r) holds ~50 points)\n", r);
     }
     if (R <= 0.0) {
-      // docs/method.md, "Default radii": a few sample spacings, the radius of ~50 samples, never
-      // above r: the cells then see the samples around them and not across thin parts or borders.
       if (settings.robust_neighbors > 0) {
         // The δ-VCM integrates the distance to a measure over the offset: it needs R above the
         // outliers' reach into B(p, r), and R = 2r is the setting docs/benchmarks.md measures.
         R = 2.0 * r;
         std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: 2 r, for --robust)\n", R);
       } else {
+        // docs/method.md, "Default radii": a few sample spacings, the radius of ~50 samples, never
+        // above r: the cells see the samples around them, not across thin parts or borders.
         R = std::min(r, suggested.convolution_radius);
         std::fprintf(stderr, "[vcm] offset radius R = %.6g (derived: min(r, radius of ~50 samples); raise -R for "
                              "noise above ~R/10 or outliers, see docs/method.md)\n", R);
@@ -305,7 +305,13 @@ EstimateOutput estimate_sorted(const EstimateSettings& settings, const Points& i
   const Curvature ratio_curvatures =
       curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = settings.neighbor_count, .threads = settings.threads});
   HeightFit fit = height_fit_curvature(points, analysis, r, ratio_curvatures, fit_options);
-  if (settings.curvature == "vcm") fit.curvature = ratio_curvatures;
+  // docs/method.md, "Principal curvatures": the fit where R <= r (the default regime); eq. 6.10
+  // in the paper's regime R > r, whose directions stay right where noise mixes close sheets of
+  // the surface (Fig. 11) and a fit of heights does not.
+  const bool use_fit = settings.curvature == "fit" || (settings.curvature == "auto" && R <= r);
+  std::fprintf(stderr, "[vcm] curvatures: %s\n",
+               use_fit ? "quadric fit in the VCM's frame" : "eigenvalue ratios of the convolved VCM (eq. 6.10)");
+  if (!use_fit) fit.curvature = ratio_curvatures;
   const Curvature& curvatures = fit.curvature;
   output.features = features(points, vcm, analysis, r,
                              {.threshold = threshold,

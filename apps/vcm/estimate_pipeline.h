@@ -26,7 +26,7 @@ struct EstimateSettings {
   double offset_radius = 0.0;       //!< R of eq. 2.1; 0 = 10 r
   double convolution_radius = 0.0;  //!< r of eq. 2.2; 0 = B(p,r) holds ~50 points
   std::string kernel = "ball";      //!< ball | hat | knn
-  std::string curvature = "fit";    //!< fit (height_fit_curvature) | vcm (eq. 6.10, curvature())
+  std::string curvature = "auto";   //!< auto (fit if R <= r, else vcm) | fit (height_fit_curvature) | vcm (eq. 6.10)
   int neighbor_count = 50;          //!< k of --kernel knn
   int robust_neighbors = 0;         //!< --robust k: δ-VCM with the distance to the measure (k ≥ 2); 0 = off
   int threads = 0;                  //!< 0 = all cores

@@ -58,7 +58,8 @@ for shape in ("sincos", "exp"):
 a("![deviation](../figures/paper_fig8_deviation.png)\n")
 a("![directions](../figures/paper_fig7_directions.png)\n")
 a("Fig. 7-like: estimated d1 (red) and exact d1 (blue) at R = 1, r = 0.055 on a random subset of the "
-  "points, seen from above; near the border of the domain the estimate follows the border (§6.1). "
+  "points, seen from above. With R > r, as here, `vcm estimate` uses eq. 6.10, which follows the border of the "
+  "domain near it (§6.1); `--curvature fit` (the quadric fit in the VCM's frame) follows the surface there too. "
   "Normals, curvature and the other figures per run are in `docs/experiments/paper_fig8.csv`.\n")
 open(out_md, "w").write("\n".join(L) + "\n")
 
