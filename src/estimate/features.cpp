@@ -339,22 +339,32 @@ void mark_several_creases(const Points& points, double convolution_radius, const
   });
 }
 
-// Hysteresis of the CellAxes crease test (features.h): the points within `reach` of a crease
-// core point that has at least kCoreSupport other core points within `support_radius`.
+// Hysteresis of the CellAxes tests (features.h): the core points that have at least
+// kCoreSupport other core points within `support_radius`.
 constexpr int kCoreSupport = 3;
 
-std::vector<char> near_supported_core(const Points& points, const std::vector<char>& core, double support_radius,
-                                      double reach) {
-  std::vector<char> near(core.size(), 0);
-  const KdTree tree(points);
+std::vector<char> supported(const KdTree& tree, const std::vector<char>& core, double support_radius) {
+  const Points& points = tree.points();
+  std::vector<char> kept(core.size(), 0);
   std::vector<Neighbor> found;
-  for (Eigen::Index i = 0; i < points.rows(); ++i) {  // sequential: no two threads write one flag
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
     if (core[static_cast<std::size_t>(i)] == 0) continue;
     tree.within_radius(points.row(i).transpose(), support_radius, found);
     const auto support = std::count_if(found.begin(), found.end(), [&](const Neighbor& n) {
       return n.index != i && core[static_cast<std::size_t>(n.index)] != 0;
     });
-    if (support < kCoreSupport) continue;
+    kept[static_cast<std::size_t>(i)] = support >= kCoreSupport ? 1 : 0;
+  }
+  return kept;
+}
+
+// The points within `reach` of a flagged point.
+std::vector<char> within_reach(const KdTree& tree, const std::vector<char>& flagged, double reach) {
+  const Points& points = tree.points();
+  std::vector<char> near(flagged.size(), 0);
+  std::vector<Neighbor> found;
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {  // sequential: no two threads write one flag
+    if (flagged[static_cast<std::size_t>(i)] == 0) continue;
     tree.within_radius(points.row(i).transpose(), reach, found);
     for (const Neighbor& n : found) near[static_cast<std::size_t>(n.index)] = 1;
   }
@@ -389,14 +399,16 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
   // The two-scale core is the band within ≈ r/4 of the crease line; the points of B(p, 3r/4) of a
   // core point that pass the r test alone complete the band to ≈ r, where B(p, r) meets the
   // crease (the band of the paper's test). Isolated core points (noise) do not spread.
-  const std::vector<char> near = near_supported_core(points, core, 0.5 * convolution_radius, 0.75 * convolution_radius);
+  const KdTree tree(points);
+  const std::vector<char> crease_support = supported(tree, core, 0.5 * convolution_radius);
+  const std::vector<char> near = within_reach(tree, crease_support, 0.75 * convolution_radius);
   // Corners likewise: B(p, r/2) of a point near a vertex may miss the vertex. And a corner is
   // where creases meet: within r of a supported crease core. The axes' isotropic spread under
   // noise is as scale-invariant as a corner's cone, and the crease test cancels it, the cone test
   // cannot.
   const std::vector<char> near_corner =
-      near_supported_core(points, corner_core, 0.5 * convolution_radius, 0.75 * convolution_radius);
-  const std::vector<char> near_crease = near_supported_core(points, core, 0.5 * convolution_radius, convolution_radius);
+      within_reach(tree, supported(tree, corner_core, 0.5 * convolution_radius), 0.75 * convolution_radius);
+  const std::vector<char> near_crease = within_reach(tree, crease_support, convolution_radius);
   for (std::size_t k = 0; k < count; ++k) {
     const bool crease = core[k] != 0 || (near[k] != 0 && above[k] != 0);
     const bool corner = near_crease[k] != 0 && (corner_core[k] != 0 || (near_corner[k] != 0 && cone_above[k] != 0));
@@ -474,12 +486,12 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     // are few, so closed surfaces pay nothing; sequential, so no two threads write one flag.
     std::vector<Neighbor> neighbors;
     std::unique_ptr<const KdTree> tree;  // built only if there is a border
+    const double half_squared = 0.25 * convolution_radius * convolution_radius;
     for (Eigen::Index i = 0; i < count; ++i) {
       if (result.border_samples[i] == 0) continue;
       any_border = true;
       if (!tree) tree = std::make_unique<const KdTree>(points);
       tree->within_radius(points.row(i).transpose(), convolution_radius, neighbors);
-      const double half_squared = 0.25 * convolution_radius * convolution_radius;
       for (const Neighbor& neighbor : neighbors) {
         result.boundary[neighbor.index] = 1;
         if (neighbor.squared_distance <= half_squared) near_border[neighbor.index] = 1;
