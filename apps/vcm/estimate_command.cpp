@@ -1,12 +1,13 @@
-// apps/vcm/estimate_command.cpp — the main job: read a cloud, run the estimate pipeline
-// (estimate_pipeline.h), write one output row per input point (field names in conventions.md).
+// apps/vcm/estimate_command.cpp — the main job: read a cloud, vcm::estimate() it
+// (include/vcm/pipeline/estimate.h), write one output row per input point (field names in
+// docs/conventions.md).
 #include "estimate_command.h"
 
-#include "estimate_any_dimension.h"
-#include "estimate_pipeline.h"
+#include "estimate_options.h"
 #include "output_paths.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
+#include "vcm/pipeline/estimate.h"
 
 #include <chrono>
 #include <cstdio>
@@ -20,23 +21,32 @@ namespace {
 struct EstimateCommand {
   std::string input, output;
   EstimateSettings settings;
-  AnyDimensionSettings any;  //!< --method, --samples, --seed, --dimension (estimate_any_dimension.h)
 };
 
 int run_estimate(const EstimateCommand& command) {
-  if (uses_any_dimension_path(command.any)) {
-    if (command.settings.normals_only)
-      throw std::invalid_argument("--normals-only applies to --method exact in 3D (the default), not to --method " +
-                                  command.any.method + " --dimension " + std::to_string(command.any.dimension));
-    return run_estimate_any_dimension(command.input, command.output, command.settings, command.any);
-  }
-  // Fail before the computation, not after it: the output must be .ply/.csv in a writable folder.
+  const EstimateSettings& settings = command.settings;
+  const EstimateOptions options = library_options(settings);
+  // Fail before the computation, not after it: options that do not apply, an output that is
+  // not .ply/.csv/.pcd in a writable folder.
+  if (settings.normals_only && (settings.dimension != 3 || options.method != VcmMethod::Exact)) validate(options, settings.dimension);
   check_cloud_output_path("--output", command.output);
+  validate(options, settings.dimension);
   const auto start = std::chrono::steady_clock::now();
-  const auto thread_limit = limit_threads(command.settings.threads);
-  const PointCloud cloud = read_input_cloud(command.input);
-  const EstimateOutput estimates = run_estimate_pipeline(command.settings, cloud.positions);
-  write_point_cloud(command.output, estimates.columns, estimates.table, {.ascii = command.settings.ascii});
+  const auto thread_limit = limit_threads(settings.threads);
+  Eigen::MatrixXd table;
+  std::vector<OutputColumn> columns;
+  if (settings.dimension == 3) {
+    const PointCloud cloud = read_input_cloud(command.input);
+    const Estimates estimates = estimate(cloud.positions, options);
+    columns = estimate_columns(estimates);
+    table = estimate_table(cloud.positions, estimates);
+  } else {
+    const PointsNd points = read_input_coordinates(command.input, settings.dimension);
+    const Estimates estimates = estimate(points, options);
+    columns = estimate_columns(estimates);
+    table = estimate_table(points, estimates);
+  }
+  write_point_cloud(command.output, columns, table, {.ascii = settings.ascii});
   std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
@@ -56,7 +66,7 @@ std::function<int()> add_estimate_command(CLI::App& app) {
       "edges, corners, borders; edge points keep the fit's normal)");
   for (const char* feature_option : {"--threshold", "--min-angle", "--edges-only"})
     normals_only->excludes(estimate->get_option(feature_option));
-  add_any_dimension_options(*estimate, command->any);
+  add_any_dimension_options(*estimate, command->settings);
   return [command] { return run_estimate(*command); };
 }
 

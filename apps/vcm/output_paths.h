@@ -30,12 +30,12 @@ inline void check_output_folder(const std::string& output) {
     throw OutputError(output + ": cannot write (folder '" + folder.string() + "' is not writable)");
 }
 
-/// A point-cloud output: .ply or .csv (std::invalid_argument naming `option`, exit 1, otherwise)
-/// in a writable folder.
+/// A point-cloud output: .ply, .csv or .pcd (std::invalid_argument naming `option`, exit 1,
+/// otherwise) in a writable folder.
 inline void check_cloud_output_path(const std::string& option, const std::string& output) {
   const std::string extension = lower_extension(output);
-  if (extension != ".ply" && extension != ".csv")
-    throw std::invalid_argument(option + ": '" + output + "' must end in .ply or .csv");
+  if (extension != ".ply" && extension != ".csv" && extension != ".pcd")
+    throw std::invalid_argument(option + ": '" + output + "' must end in .ply, .csv or .pcd");
   check_output_folder(output);
 }
 

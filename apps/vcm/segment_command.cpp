@@ -1,15 +1,15 @@
-// apps/vcm/segment_command.cpp — §8: the estimate pipeline (estimate_pipeline.h), then the Rips
-// graph, the geodesic distance g to the feature points and persistence-based clustering of g;
-// one output row per input point: the estimate fields, geodesic_distance and label.
+// apps/vcm/segment_command.cpp — §8 in one call, vcm::segment() (include/vcm/pipeline/
+// segment_cloud.h): the estimates, the Rips graph, the geodesic distance g to the feature points
+// and persistence-based clustering of g; one output row per input point: the estimate fields,
+// geodesic_distance and label.
 #include "segment_command.h"
 
 #include "diagram_png.h"
-#include "estimate_pipeline.h"
+#include "estimate_options.h"
 #include "output_paths.h"
-#include "vcm/estimate/default_radii.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
-#include "vcm/segment/segment.h"
+#include "vcm/pipeline/segment_cloud.h"
 
 #include <algorithm>
 #include <chrono>
@@ -69,52 +69,21 @@ int run_segment(const SegmentCommand& command) {
   const auto thread_limit = limit_threads(command.settings.threads);
   const PointCloud cloud = read_input_cloud(command.input);
   const Points& points = cloud.positions;
-  EstimateOutput estimates = run_estimate_pipeline(command.settings, points);
-
-  // §8: the graph, g = distance to the feature points (edge or corner), ToMATo on g.
-  const auto segment_start = std::chrono::steady_clock::now();
-  SegmentOptions options{.distance_cap = command.distance_cap > 0.0 ? command.distance_cap
-                                                                    : 5.0 * estimates.convolution_radius,
-                         .persistence_threshold = command.persistence >= 0.0 ? command.persistence
-                                                                             : std::numeric_limits<double>::quiet_NaN(),
-                         .min_cluster_size = command.min_size,
-                         .threads = command.settings.threads};
-  if (command.knn_graph > 0) {
-    options.graph = GraphKind::Knn;
-    options.neighbor_count = command.knn_graph;
-    std::fprintf(stderr, "[vcm] graph: symmetric %d-nearest-neighbour graph\n", command.knn_graph);
-  } else {
-    // Default μ: r, but no more than the radius whose balls hold ~50 points (a large r would make
-    // the graph huge: 1M points with r holding ~3000 points would be 3·10⁹ edges).
-    const char* derivation = "";
-    options.rips_radius = command.rips_radius;
-    if (options.rips_radius <= 0.0) {
-      const double fifty_points = suggest_radii(points).convolution_radius;
-      options.rips_radius = std::min(estimates.convolution_radius, fifty_points);
-      derivation = options.rips_radius < estimates.convolution_radius ? " (derived: B(p,mu) holds ~50 points, < r)"
-                                                                      : " (derived: the convolution radius r)";
-    }
-    std::fprintf(stderr, "[vcm] graph: Rips graph, mu = %.6g%s\n", options.rips_radius, derivation);
-  }
-  std::fprintf(stderr, "[vcm] clustering min(g, sigma), sigma = %.6g%s\n", options.distance_cap,
-               command.distance_cap > 0.0 ? "" : " (derived: 5 r)");
-  const Segmentation segmentation = segment(points, feature_points(estimates.features), options);
-  std::fprintf(stderr, "[vcm] segmentation done (%.2f s): %lld edges, %lld peaks, %lld feature points\n",
-               seconds_since(segment_start), static_cast<long long>(segmentation.edge_count),
-               static_cast<long long>(segmentation.diagram.peaks.size()),
-               static_cast<long long>(feature_points(estimates.features).sum()));
+  PatchOptions patch_options;
+  patch_options.min_size = command.min_size;
+  if (command.rips_radius > 0.0) patch_options.rips_radius = command.rips_radius;
+  if (command.knn_graph > 0) patch_options.knn_graph = command.knn_graph;
+  if (command.persistence >= 0.0) patch_options.persistence = command.persistence;
+  if (command.distance_cap > 0.0) patch_options.distance_cap = command.distance_cap;
+  const SegmentedCloud segmented = segment(points, library_options(command.settings), patch_options);
+  const Segmentation& segmentation = segmented.segmentation;
   std::printf("segments K = %d, persistence threshold tau = %.6g (%s)\n", segmentation.cluster_count,
               segmentation.persistence_threshold, command.persistence >= 0.0 ? "given" : "largest gap of the diagram");
   std::fflush(stdout);
 
   // The estimate columns, then geodesic_distance and label (conventions.md).
-  estimates.columns.push_back({"geodesic_distance"});
-  estimates.columns.push_back({"label", true});
-  Eigen::MatrixXd table(points.rows(), estimates.table.cols() + 2);
-  table.leftCols(estimates.table.cols()) = estimates.table;
-  table.col(estimates.table.cols()) = segmentation.geodesic_distances;
-  table.col(estimates.table.cols() + 1) = segmentation.labels.cast<double>();
-  write_point_cloud(command.output, estimates.columns, table, {.ascii = command.settings.ascii});
+  write_point_cloud(command.output, segment_columns(segmented), segment_table(points, segmented),
+                    {.ascii = command.settings.ascii});
   if (!command.diagram.empty()) {
     write_diagram(command.diagram, points, segmentation);
     std::fprintf(stderr, "[vcm] wrote the persistence diagram to %s (plot: scripts/plot_persistence_diagram.py)\n",
