@@ -13,3 +13,14 @@ target_compile_definitions(vcm_tests PRIVATE
   VCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vcm_tests vcm_cli)
 gtest_discover_tests(vcm_tests DISCOVERY_TIMEOUT 60)
+
+# The Python module's suite (tests/python, pytest from python3-pytest), against the program built
+# here: PYTHONPATH points at build/python, VCM_CLI at the vcm program.
+if(TARGET vcm_python)
+  add_dependencies(vcm_tests vcm_python)
+  add_test(NAME python_suite
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_suite PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:vcm_python>;VCM_CLI=$<TARGET_FILE:vcm_cli>"
+                       TIMEOUT 900)
+endif()
