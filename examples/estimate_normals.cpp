@@ -1,12 +1,10 @@
-// examples/estimate_normals.cpp — the library without the CLI: read a cloud, compute V(p) (eq. 2.1),
-// convolve it (eq. 2.2), diagonalise (§7.2) and print the first normals.
-//   build/example_estimate_normals examples/data/kitten.xyz
-#include "vcm/covariance/convolve.h"
-#include "vcm/covariance/voronoi_covariance.h"
-#include "vcm/estimate/analyze.h"
-#include "vcm/estimate/default_radii.h"
-#include "vcm/io/read_point_cloud.h"
+// examples/estimate_normals.cpp — the library without the CLI: read a cloud, run the whole
+// pipeline of `vcm estimate` in one call (vcm::estimate, include/vcm/pipeline/estimate.h) and
+// print the radii it derived and the first estimates. The same values as the CLI's, bit for bit.
+//   build/example_estimate_normals examples/data/fandisk.xyz
+#include <vcm/vcm.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 
@@ -17,14 +15,15 @@ int main(int argc, char** argv) {
   }
   try {
     const vcm::PointCloud cloud = vcm::read_point_cloud(argv[1]);
-    const vcm::SuggestedRadii radii = vcm::suggest_radii(cloud.positions);
-    const vcm::CovarianceList vcm_per_point = vcm::compute_vcm(cloud.positions, radii.offset_radius);
-    const vcm::CovarianceList convolved = vcm::convolve(cloud.positions, vcm_per_point, radii.convolution_radius);
-    const vcm::Analysis analysis = vcm::analyze(cloud.positions, convolved);
-    std::printf("R = %g, r = %g\n", radii.offset_radius, radii.convolution_radius);
+    const vcm::Estimates estimates = vcm::estimate(cloud.positions, {.threads = 0});
+    std::printf("R = %g (%s), r = %g (%s)\n", estimates.offset_radius, estimates.offset_radius_origin.c_str(),
+                estimates.convolution_radius, estimates.convolution_radius_origin.c_str());
     for (Eigen::Index i = 0; i < std::min<Eigen::Index>(5, cloud.positions.rows()); ++i)
-      std::printf("point %lld: normal (%.4f, %.4f, %.4f), edge score %.4f\n", static_cast<long long>(i),
-                  analysis.normals(i, 0), analysis.normals(i, 1), analysis.normals(i, 2), analysis.edge_scores[i]);
+      std::printf("point %lld: normal (%.4f, %.4f, %.4f), k1 %.3f, k2 %.3f, edge %d\n", static_cast<long long>(i),
+                  estimates.normals(i, 0), estimates.normals(i, 1), estimates.normals(i, 2),
+                  estimates.principal_curvatures(i, 0), estimates.principal_curvatures(i, 1), estimates.edge[i]);
+    std::printf("%lld edge, %lld corner points of %lld\n", static_cast<long long>(estimates.edge.sum()),
+                static_cast<long long>(estimates.corner.sum()), static_cast<long long>(cloud.positions.rows()));
   } catch (const std::exception& error) {
     std::fprintf(stderr, "%s\n", error.what());
     return 2;
