@@ -235,3 +235,17 @@ def test_ctrl_c_interrupts_a_long_run():
 def test_help_shows_the_docstring():
     assert "offset_radius" in vcm.estimate.__doc__ and "ValueError" in vcm.estimate.__doc__
     assert vcm.__version__.count(".") == 2
+
+
+def test_open3d_example_writes_normals_and_colours(tmp_path):
+    o3d = pytest.importorskip("open3d")
+    output = tmp_path / "fandisk_open3d.ply"
+    completed = subprocess.run(["/usr/bin/python3", str(ROOT / "examples" / "open3d_normals.py"), str(FANDISK), str(output)],
+                               capture_output=True, text=True, env=dict(os.environ))
+    assert completed.returncode == 0, completed.stderr
+    cloud = o3d.io.read_point_cloud(str(output))
+    assert cloud.has_normals() and cloud.has_colors() and len(cloud.points) == 20000
+    result = vcm.estimate(np.asarray(cloud.points))
+    np.testing.assert_allclose(np.asarray(cloud.normals), result["normals"], atol=1e-12)
+    red = np.all(np.isclose(np.asarray(cloud.colors), (0.85, 0.1, 0.1), atol=0.01), axis=1)
+    assert red.sum() == int(((result["edge"] == 1) & (result["corner"] == 0)).sum())
