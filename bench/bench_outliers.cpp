@@ -5,7 +5,7 @@
 //
 //   bench_outliers [--count 20000] [--fractions 0.05,0.1,0.25] [--robust-k 30] [--pca-k 30]
 //                  [--offset-factor 2] [--lattice 4]
-//                  [--r-neighbors 50] [--mesh ../shared/data/cgal/meshes/fandisk.off]
+//                  [--r-neighbors 50] [--mesh examples/data/meshes/fandisk.off]
 //
 // r is derived from the clean cloud (B(p,r) holds ~r-neighbors = 50 samples, as `vcm estimate`
 // does) and kept
@@ -103,7 +103,7 @@ struct Settings {
   std::vector<double> fractions{0.05, 0.10, 0.25};
   int robust_k = 30, pca_k = 30, r_neighbors = 50;
   double offset_factor = 2.0, lattice = 4.0;
-  std::string mesh = "../shared/data/cgal/meshes/fandisk.off";
+  std::string mesh = "examples/data/meshes/fandisk.off";
 };
 
 void run_shape(const std::string& name, const vcm::GroundTruthSample& sample, const Settings& settings) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/experiments/paper_real.sh — the paper's Fig. 9 (mean absolute curvature κ1 + κ2 of real
-# models) and Figs. 1 / 14 (sharp features of real models) on the meshes of /work/shared/data
+# models) and Figs. 1 / 14 (sharp features of real models) on the meshes of examples/data/meshes
 # (the paper's Horse, Max Planck, Caesar and Bimba scans are not available here): each mesh sampled
 # uniformly by area with 200k points (the issue's size) (`vcm sample MESH`), `vcm estimate` with its default radii
 # (r: B(p, r) holds ~50 points; R = min(r, that radius) = r) and threshold (--min-angle 30); for the CAD model the
@@ -8,9 +8,9 @@
 # Writes docs/experiments/paper_real.md, docs/figures/paper_fig9_curvature.png,
 # docs/figures/paper_fig14_features.png.
 # Usage: bash scripts/experiments/paper_real.sh [BUILD_DIR]   (EXPERIMENTS_QUICK=1: 10k points)
-# Environment: DATA [/work/shared/data/cgal/meshes]
+# Environment: DATA [examples/data/meshes]
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
-data="${DATA:-/work/shared/data/cgal/meshes}"
+data="${DATA:-examples/data/meshes}"
 n=$(scale 200000)
 : >"$work/runs.txt"
 for spec in curvature:bunny00 curvature:elephant features:fandisk features:blade; do

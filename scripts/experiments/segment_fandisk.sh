@@ -7,7 +7,7 @@
 #
 # Usage: scripts/experiments/segment_fandisk.sh [BUILD_DIR]        (from the repository root)
 # Environment (defaults in brackets):
-#   MESH     [/work/shared/data/cgal/meshes/fandisk.off]   POINTS [200000]   SEED [1]
+#   MESH     [examples/data/meshes/fandisk.off]   POINTS [200000]   SEED [1]
 #   RADIUS   r [0.008]   OFFSET  R [0.2]   ANGLE  --min-angle and patch angle [30]
 #   TAU      τ of the main run (the figure) [unset: vcm's choice, the largest gap of the diagram]
 #   CAP      --distance-cap σ of the main run [unset: vcm's choice, 5r]
@@ -17,7 +17,7 @@
 # Needs python3 with numpy and matplotlib (Debian: python3-matplotlib); installs nothing.
 set -euo pipefail
 build_dir=${1:-build}
-mesh=${MESH:-/work/shared/data/cgal/meshes/fandisk.off}
+mesh=${MESH:-examples/data/meshes/fandisk.off}
 points=${POINTS:-200000}
 seed=${SEED:-1}
 radius=${RADIUS:-0.008}

@@ -1,5 +1,5 @@
 // src/spatial/matrix_sum_tree.h — a kd-tree whose nodes hold the sum of their points' matrices
-// (internal to the convolution stage; design note §3).
+// (internal to the convolution stage; docs/method.md, "Convolution").
 //
 // In: #P points and one symmetric 3×3 matrix per point. Out: for every point x of the tree,
 //   Σ_{p : |p − x| ≤ r} weight(|p − x|) · V(p)

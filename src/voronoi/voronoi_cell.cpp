@@ -66,7 +66,7 @@ VoronoiCellReport voronoi_cell(const KdTree& tree, Eigen::Index site, double off
     }
   }
 
-  // Certification (design note §1): every vertex must have p among its nearest samples.
+  // Certification (docs/method.md, "The Voronoi cell, exact for any R"): every vertex must have p among its nearest samples.
   thread_local std::vector<Eigen::Vector3d> vertices;
   thread_local std::vector<Eigen::Vector3d> certified;
   certified.clear();

@@ -10,7 +10,7 @@
 
 namespace vcm {
 
-/// Second moment of cell ∩ B(0,R) about the origin (design note §2).
+/// Second moment of cell ∩ B(0,R) about the origin (docs/method.md, "Exact integration of cell ∩ ball").
 ///
 /// cell ∩ B is the union of the cones from 0 over the faces. For a face on n·x = h, put
 /// y = x − h n in its plane, s = |y|, e = y/s, a² = R² − h². The cone's part inside the ball is

@@ -9,7 +9,7 @@ namespace vcm {
 enum class CellMethod {
   Delaunay,   //!< clip by the Delaunay neighbours from one global triangulation (CGAL, parallel)
   Certified,  //!< clip by nearest samples, then certify every vertex with nearest-neighbour
-              //!< queries (design note §1): no global structure, but each certificate query
+              //!< queries (docs/method.md, "The Voronoi cell, exact for any R"): no global structure, but each certificate query
               //!< costs more the larger the empty ball — slow for large R (docs/benchmarks.md)
 };
 

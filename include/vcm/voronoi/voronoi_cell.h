@@ -22,7 +22,7 @@ struct VoronoiCellReport {
   int certificate_queries = 0;  //!< nearest-neighbour queries spent on certification
 };
 
-/// Builds Vor_C(p) ∩ [−R, R]³ (design note §1, paper §2.1): clip the cube by the bisectors of the
+/// Builds Vor_C(p) ∩ [−R, R]³ (docs/method.md "The Voronoi cell, exact for any R", paper §2.1): clip the cube by the bisectors of the
 /// nearest samples, then certify: for every vertex v, the nearest sample to p + v must be no
 /// closer than p (to 1e-10 relative); a vertex that fails names the sample whose bisector is
 /// clipped next, and only new vertices are re-checked. When every vertex passes, the cell is
