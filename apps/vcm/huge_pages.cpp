@@ -1,9 +1,9 @@
 // apps/vcm/huge_pages.cpp — see huge_pages.h.
 //
-// `vcm estimate` on the 1M icosahedron cloud, R = 0.2, r = 0.1, three alternating runs: page
-// faults 247k → 130k and wall 18.3/18.4/19.5 s → 17.8/17.8/19.2 s against the global operator
-// new that advised only the blocks of 4 MiB and more (Eigen's arrays come from malloc, not from
-// operator new); 440k faults without either.
+// Why the tunable and not a replacement operator new: Eigen's arrays come from malloc, not from
+// operator new, so only malloc's own huge-page mode reaches them (`vcm estimate` on the 1M
+// icosahedron cloud, R = 0.2, r = 0.1: 130k page faults, against 247k advising only the
+// operator-new blocks of 4 MiB and more, and 440k with neither).
 #include "huge_pages.h"
 
 #include <unistd.h>

@@ -119,8 +119,8 @@ void add_inside_piece(const FaceConstants& k, const Eigen::Vector3d& y0, const E
 // and contribute little) keep the direct form: on the icosahedron clouds the two agree to 1e-11.
 // The nodes are Eigen arrays of a compile-time length, so each step runs on two nodes per SSE2
 // instruction (square roots and divisions included; a scalar loop over std::sqrt is not
-// vectorized, because of errno): integration at R = 0.2 on the 1M icosahedron cloud, 7.9 → 5.9 µs
-// per cell, one thread, side by side.
+// vectorized, because of errno): integration at R = 0.2 on the 1M icosahedron cloud, 5.9 µs per
+// cell against 7.9 µs with the scalar loop, one thread, side by side.
 template <bool factored, int node_count>
 void add_outside_panel(const FaceConstants& k, const Eigen::Vector3d& y0, const Eigen::Vector3d& d,
                        double kappa, double t0, double t1, const GaussRule& rule, FaceSums& sums) {

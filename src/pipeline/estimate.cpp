@@ -356,7 +356,7 @@ Estimates estimate(const Points& points, const EstimateOptions& options) {
   detail::check_points(points);
   if (options.method != VcmMethod::Exact) return detail::estimate_monte_carlo(PointsNd(points), options);
   // Every stage reads the neighbours of each point: with the points in Morton order those reads
-  // are close in memory (1M points: 27.1 s -> 22.2 s end to end). The estimates are gathered back
+  // are close in memory (1M points: 22.2 s end to end, 27.1 s in input order). The estimates are gathered back
   // into input order. Results differ from an unsorted run by floating-point summation order and,
   // where neighbours tie exactly in distance (grids), by which tied neighbour a k-nearest rule
   // keeps: ties go by Morton position, which depends on the input order only for points closer

@@ -33,9 +33,9 @@ template <typename Lanes, typename LaneMask>
       const LaneMask inside = dx * dx + dy * dy + dz * dz <= squared_radius;  // all ones or zero
       for (int k = 0; k < 6; ++k) {
         // The same sums either way (m[k] or nothing is added); the fastest form per width: a
-        // masked add with AVX-512 and a blend with AVX2 (16 queries against 16 points: 101 → 78 ns
-        // and 202 → 180 ns against multiplying by a 1.0/+0.0 weight), and the matrix entry's bits
-        // masked with SSE2, which has no blend (398 → 385 ns).
+        // masked add with AVX-512 and a blend with AVX2 (16 queries against 16 points: 78 and
+        // 180 ns, against 101 and 202 ns multiplying by a 1.0/+0.0 weight), and the matrix entry's
+        // bits masked with SSE2, which has no blend (385 ns against 398 ns).
         if constexpr (width >= 4)
           sum[k][block] = inside ? sum[k][block] + m[k] : sum[k][block];
         else
@@ -46,6 +46,7 @@ template <typename Lanes, typename LaneMask>
   for (int k = 0; k < 6; ++k) std::memcpy(queries.sums[k], sum[k], queries.count * sizeof(double));
 }
 
+#if VCM_X86_SIMD
 __attribute__((target("avx512f"))) void add_ball_sums_avx512(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
   add_ball_sums_in_lanes<Lanes8, LaneMask8>(queries, sources, squared_radius);
 }
@@ -53,6 +54,7 @@ __attribute__((target("avx512f"))) void add_ball_sums_avx512(const LeafQueries& 
 __attribute__((target("avx2"))) void add_ball_sums_avx2(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
   add_ball_sums_in_lanes<Lanes4, LaneMask4>(queries, sources, squared_radius);
 }
+#endif
 
 void add_ball_sums_sse2(const LeafQueries& queries, const LeafSources& sources, double squared_radius) {
   add_ball_sums_in_lanes<Lanes2, LaneMask2>(queries, sources, squared_radius);
@@ -62,8 +64,13 @@ void add_ball_sums_sse2(const LeafQueries& queries, const LeafSources& sources, 
 
 void add_ball_sums(const LeafQueries& queries, const LeafSources& sources, double squared_radius, SimdWidth width) {
   switch (width) {
+#if VCM_X86_SIMD
     case SimdWidth::Avx512: return add_ball_sums_avx512(queries, sources, squared_radius);
     case SimdWidth::Avx2: return add_ball_sums_avx2(queries, sources, squared_radius);
+#else
+    case SimdWidth::Avx512:
+    case SimdWidth::Avx2:  // not compiled off x86: the two-lane version gives the same sums
+#endif
     case SimdWidth::Sse2: return add_ball_sums_sse2(queries, sources, squared_radius);
   }
 }

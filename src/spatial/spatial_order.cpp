@@ -45,7 +45,7 @@ std::vector<std::uint32_t> spatial_order(const Points& points) {
       keyed[i] = {code, i};
     }
   });
-  // Rows the caller already sorted (the CLI sorts once; the stages it calls sort again) cost one
+  // Rows the caller already sorted (vcm::estimate sorts once; the stages it calls sort again) cost one
   // pass instead of a sort.
   if (!std::is_sorted(keyed.begin(), keyed.end())) tbb::parallel_sort(keyed.begin(), keyed.end());
   std::vector<std::uint32_t> order(count);

@@ -112,8 +112,8 @@ Sites group_duplicates(const Points& points) {
     begin = end;
   }
   // The representatives are the rows that are their own site, taken in row order: callers pass
-  // spatially ordered rows (the CLI sorts them), and the sites' nearest-neighbour queries then
-  // read neighbouring memory (1M points: 0.9 s -> 0.6 s). CGAL sorts its input itself, and the
+  // spatially ordered rows (vcm::estimate sorts them), and the sites' nearest-neighbour queries then
+  // read neighbouring memory (1M points: 0.6 s against 0.9 s in input order). CGAL sorts its input itself, and the
   // triangulation of sites in general position is unique.
   for (std::size_t row = 0; row < order.size(); ++row)
     if (sites.site_of[row] == static_cast<Eigen::Index>(row)) sites.representatives.push_back(static_cast<Eigen::Index>(row));
@@ -279,7 +279,7 @@ struct StarScratch {
 // Step 3, dimension 3: the neighbours of v are the other vertices of its incident cells (infinite
 // cells included when v is on the hull). A breadth-first walk over those cells, from cell to cell
 // across the three faces that contain v, visits each once; breadth first, a cell is read several
-// steps after its prefetch (star walk at 1M: 0.88-0.92 s → 0.84-0.87 s against depth first).
+// steps after its prefetch (star walk at 1M: 0.84-0.87 s, depth first 0.88-0.92 s).
 // Only neighbor()/vertex() reads, so many threads may walk at once (CGAL's incident_cells marks
 // cells and is not thread safe).
 void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& scratch,
@@ -430,8 +430,8 @@ std::vector<VertexHandle> site_vertices(const Delaunay& triangulation) {
 }
 
 // Step 3b's walk for one vertex: its site neighbours' rows, sorted ascending. The thread's
-// scratch is looked up once per range of vertices, not per vertex (TBB's thread-specific lookups
-// 1.40 → 1.14% of a 1M `vcm estimate --normals-only` run, most of the rest being CGAL's own).
+// scratch is looked up once per range of vertices, not per vertex: TBB's thread-specific lookups
+// are otherwise a visible share of the walk.
 struct StarScratchSet {
   tbb::enumerable_thread_specific<StarScratch> star;
   tbb::enumerable_thread_specific<std::vector<VertexHandle>> adjacent;
