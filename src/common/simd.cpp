@@ -5,10 +5,12 @@ namespace vcm::detail {
 namespace {
 
 SimdWidth detect_widest_simd() {
+#if VCM_X86_SIMD
   __builtin_cpu_init();
   if (__builtin_cpu_supports("avx512f")) return SimdWidth::Avx512;
   if (__builtin_cpu_supports("avx2")) return SimdWidth::Avx2;
-  return SimdWidth::Sse2;
+#endif
+  return SimdWidth::Sse2;  // off x86: the portable two-lane version (simd.h)
 }
 
 }  // namespace

@@ -7,14 +7,26 @@
 // kernel keeps a fixed number of logical lanes (`kLogicalLanes` of its own) and sums them in a
 // fixed order, so its results do not depend on the width. The library is built with
 // -ffp-contract=off, so every product and sum is rounded as in the baseline build.
+//
+// Off x86 (VCM_X86_SIMD is 0) there is no run-time dispatch: only the portable two-lane version
+// is compiled (plain GCC/Clang vector extensions, which any target lowers to its own registers or
+// to scalar code), widest_simd() reports SimdWidth::Sse2 for it, and a kernel asked for a wider
+// set runs that version (the same sums: the lanes never mix).
 #pragma once
+
+#if defined(__x86_64__) || defined(__i386__)
+#define VCM_X86_SIMD 1
+#else
+#define VCM_X86_SIMD 0
+#endif
 
 #include <cstdint>
 #include <vector>
 
 namespace vcm::detail {
 
-/// Doubles per SIMD register of the instruction set a kernel is compiled for.
+/// Doubles per SIMD register of the instruction set a kernel is compiled for (Sse2: also the
+/// portable two-lane version off x86).
 enum class SimdWidth { Sse2 = 2, Avx2 = 4, Avx512 = 8 };
 
 /// The widest set this CPU runs (detected once).

@@ -68,6 +68,7 @@ template <typename Lanes, typename LaneMask>
                                       squared_radius, hits);
 }
 
+#if VCM_X86_SIMD
 __attribute__((target("avx512f"))) void test_source_leaves_avx512(const double (&query)[3][kSearchLanes],
                                                                   const SourceLeaves& sources, double squared_radius,
                                                                   LaneHits& hits) {
@@ -78,6 +79,7 @@ __attribute__((target("avx2"))) void test_source_leaves_avx2(const double (&quer
                                                              LaneHits& hits) {
   test_source_leaves<Lanes4, LaneMask4>(query, sources, squared_radius, hits);
 }
+#endif
 void test_source_leaves_sse2(const double (&query)[3][kSearchLanes], const SourceLeaves& sources, double squared_radius,
                              LaneHits& hits) {
   test_source_leaves<Lanes2, LaneMask2>(query, sources, squared_radius, hits);
@@ -166,8 +168,13 @@ void LeafRadiusSearch::within_radius(std::size_t leaf, double radius, std::array
   const double* const rows[3] = {coordinates_.row(0), coordinates_.row(1), coordinates_.row(2)};
   const SourceLeaves sources{rows, input_row_.data(), ranges.data(), ranges.size() / 2};
   switch (width) {
+#if VCM_X86_SIMD
     case SimdWidth::Avx512: test_source_leaves_avx512(query_x, sources, squared_radius, hits); break;
     case SimdWidth::Avx2: test_source_leaves_avx2(query_x, sources, squared_radius, hits); break;
+#else
+    case SimdWidth::Avx512:
+    case SimdWidth::Avx2:  // not compiled off x86: the two-lane version finds the same points
+#endif
     case SimdWidth::Sse2: test_source_leaves_sse2(query_x, sources, squared_radius, hits); break;
   }
   const std::uint32_t used = query.end - query.begin;
