@@ -1,4 +1,5 @@
-// src/io/write_point_cloud.cpp — PLY and CSV output through a temporary file that is renamed.
+// src/io/write_point_cloud.cpp — PLY, CSV and PCD output through a temporary file that is
+// renamed (the PCD header and rows: pcd_writer.cpp).
 //
 // Rows are formatted in blocks, in parallel (memcpy for binary, std::to_chars for text, which
 // gives the shortest text that reads back to the same double), gathered in row order into a 4 MiB
@@ -6,6 +7,7 @@
 // the output only when everything succeeded.
 #include "vcm/io/write_point_cloud.h"
 
+#include "io/pcd_writer.h"
 #include "vcm/errors.h"
 
 #include <fcntl.h>
@@ -33,7 +35,7 @@
 namespace vcm {
 namespace {
 
-enum class OutputFormat { Ply, Csv };
+enum class OutputFormat { Ply, Csv, Pcd };
 
 /// A file "final_path.tmp-XXXXXX" next to the output. It is removed when this object goes away,
 /// unless commit() renamed it onto the output first.
@@ -285,13 +287,17 @@ void write_point_cloud(const std::string& path, const std::vector<OutputColumn>&
   OutputFormat format = OutputFormat::Ply;
   if (extension == ".csv") {
     format = OutputFormat::Csv;
+  } else if (extension == ".pcd") {
+    format = OutputFormat::Pcd;
   } else if (extension != ".ply") {
     throw OutputError(path + ": cannot write " +
                       (extension.empty() ? std::string("a file without extension")
                                          : "format '" + extension + "'") +
-                      " (accepted output extensions: .ply, .csv)");
+                      " (accepted output extensions: .ply, .csv, .pcd)");
   }
   check_arguments(columns, values);
+  std::vector<detail::PcdColumn> pcd_fields;
+  if (format == OutputFormat::Pcd) pcd_fields = detail::pcd_columns(columns);
 
   TemporaryOutput output(path);
   ChunkedWriter writer(output);
@@ -300,6 +306,12 @@ void write_point_cloud(const std::string& path, const std::vector<OutputColumn>&
     for (const OutputColumn& column : columns) header += (header.empty() ? "" : ",") + column.name;
     writer.append(header + "\n");
     write_text_rows(writer, columns, values, ',');
+  } else if (format == OutputFormat::Pcd) {
+    writer.append(detail::pcd_header(pcd_fields, values.rows(), options.ascii));
+    write_rows(writer, values.rows(), detail::pcd_row_bytes(pcd_fields, options.ascii),
+               [&](Eigen::Index row, char* position) {
+                 return detail::format_pcd_row(pcd_fields, values, row, options.ascii, position);
+               });
   } else {
     write_ply_header(writer, columns, values.rows(), options.ascii);
     if (options.ascii) {

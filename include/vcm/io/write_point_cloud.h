@@ -1,6 +1,6 @@
 // include/vcm/io/write_point_cloud.h — write per-point columns (positions, estimates) to a file.
 //
-// In: column names and a #P by C matrix of values. Out: a .ply or .csv file at path (the
+// In: column names and a #P by C matrix of values. Out: a .ply, .csv or .pcd file at path (the
 // extension, any case, picks the format), written whole or not at all: the bytes go to a
 // temporary file "path.tmp-XXXXXX" in the same folder, which is renamed onto path only once it
 // is complete and closed; on any failure it is removed (conventions.md, "Files").
@@ -9,6 +9,14 @@
 //         doubles are written as the shortest text that reads back to the same bits
 //   .csv  a header row with the column names joined by ',', then one row per point; doubles as
 //         shortest round-trip text, NaN as "nan", integer columns without decimals
+//   .pcd  PCL's format, version 0.7, WIDTH #P, HEIGHT 1, one field per column in order;
+//         DATA binary (little-endian) unless options.ascii (shortest round-trip text of the
+//         double, or of the float widened to double for F 4; "nan").
+//         Columns nx ny nz are written as PCL's normal_x normal_y normal_z, so that PCL and
+//         Open3D read them as normals; the other names stay. x y z and the normals are TYPE F
+//         SIZE 4 (float32, rounded to nearest): PCL's PointXYZ/PointNormal take only that, and
+//         Open3D 0.16 reads binary F 8 positions and normals as zeros. Every other double column
+//         is F 8 (exact), integer columns I 4. Write .ply or .csv for exact positions
 #pragma once
 
 #include <Eigen/Core>
@@ -26,21 +34,22 @@ struct OutputColumn {
 
 /// Options of write_point_cloud().
 struct WriteOptions {
-  bool ascii = false;  //!< PLY only: "format ascii 1.0" instead of binary_little_endian
+  bool ascii = false;  //!< PLY: "format ascii 1.0" instead of binary_little_endian; PCD: DATA ascii
 };
 
 /// Writes one row per point, columns in the given order.
 ///
-/// @param[in] path     output file; extension .ply or .csv (any case)
+/// @param[in] path     output file; extension .ply, .csv or .pcd (any case)
 /// @param[in] columns  C column descriptions; names non-empty, unique, without blanks or commas
 /// @param[in] values   #P by C; integer columns must hold whole numbers in the int32 range
-/// @param[in] options  PLY encoding
+/// @param[in] options  PLY and PCD encoding
 /// @throws vcm::OutputError "path: cannot write (reason)" when the folder is missing or not
 ///         writable, the disk is full, ...; or naming the path and the accepted extensions for
 ///         any other extension. No file at path is created or changed then, and no temporary
 ///         file is left.
 /// @throws std::invalid_argument when values has not C columns, a name is invalid, or an
-///         integer column holds a value that is not a whole int32 (NaN included)
+///         integer column holds a value that is not a whole int32 (NaN included), or (.pcd)
+///         when two columns get the same field name (nx and normal_x)
 void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                        const WriteOptions& options = {});
