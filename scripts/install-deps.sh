@@ -4,10 +4,12 @@ set -euo pipefail
 # clang-14 and libclang-rt-14-dev: only for the libFuzzer targets of fuzz/ (scripts/fuzz.sh); the
 # main build and the sanitizer build (scripts/sanitize.sh) use g++. python3-gudhi and
 # python3-matplotlib: only for scripts/compare_tomato_gudhi.sh and the segmentation plots;
-# python3-scipy: only for scripts/experiments (Table 2's α1 breakdown).
+# python3-scipy: only for scripts/experiments (Table 2's α1 breakdown). pybind11-dev and
+# python3-dev: the Python module (python/); python3-numpy and python3-pytest: its test suite.
 packages=(build-essential cmake pkg-config libeigen3-dev libnanoflann-dev libtbb-dev libcgal-dev
           libgmp-dev libmpfr-dev libcli11-dev libgtest-dev libbenchmark-dev hyperfine time
-          clang-14 libclang-rt-14-dev python3-gudhi python3-matplotlib python3-scipy)
+          clang-14 libclang-rt-14-dev python3-gudhi python3-matplotlib python3-scipy
+          pybind11-dev python3-dev python3-numpy python3-pytest)
 missing=()
 for package in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite (README.md's second command; .ci/run runs exactly this):
-#  1. builds vcm (scripts/build.sh, build/) and runs every test with CTest;
+#  1. builds vcm and its test suite in build/ (Release; the same build/ as scripts/build.sh, with
+#     -DVCM_BUILD_TESTS=ON; bench/ is not built, no test runs it) and runs every test with CTest,
+#     then installs build/ into a temporary prefix and builds and runs a project that uses it
+#     (scripts/check_install.sh: CMake's find_package(vcm), pkg-config, the Python module);
 #  2. a libFuzzer target per reader (scripts/fuzz.sh, build-fuzz/, clang-14), FUZZ_SECONDS each
 #     (default here 60, fixed libFuzzer seed): any finding fails;
 #  3. the same suite built with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh,
@@ -8,8 +11,11 @@
 #  VCM_QUICK=1  step 1 only (a quick local check; CI runs all three)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DVCM_BUILD_TESTS=ON -DVCM_BUILD_BENCH=OFF >/dev/null
+cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+bash scripts/check_install.sh build
 if [ "${VCM_QUICK:-0}" = 1 ]; then
   echo "[test] VCM_QUICK=1: fuzz and sanitizer runs skipped"
   exit 0
