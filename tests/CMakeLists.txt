@@ -10,7 +10,8 @@ target_include_directories(vcm_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJE
 target_link_libraries(vcm_tests PRIVATE vcm GTest::gtest GTest::gtest_main TBB::tbb)
 target_compile_definitions(vcm_tests PRIVATE
   VCM_CLI_PATH="$<TARGET_FILE:vcm_cli>"
-  VCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  VCM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VCM_PROJECT_VERSION="${PROJECT_VERSION}")
 add_dependencies(vcm_tests vcm_cli)
 gtest_discover_tests(vcm_tests DISCOVERY_TIMEOUT 60)
 

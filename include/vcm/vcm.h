@@ -16,3 +16,4 @@
 #include "vcm/pipeline/estimate.h"
 #include "vcm/pipeline/segment_cloud.h"
 #include "vcm/types.h"
+#include "vcm/version.h"

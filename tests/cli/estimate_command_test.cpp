@@ -1,6 +1,8 @@
 // tests/cli/estimate_command_test.cpp — the `vcm estimate` contract (conventions.md): fields,
 // exit codes, one-line messages naming the file/line/parameter, and never a partial output.
 #include <gtest/gtest.h>
+
+#include "support/run_cli.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,20 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-RunResult run_vcm(const std::string& arguments) {
-  const std::string command = std::string(VCM_CLI_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using vcm::testing::RunResult;
+using vcm::testing::run_vcm;
 
 class EstimateCommand : public ::testing::Test {
  protected:

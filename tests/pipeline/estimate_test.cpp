@@ -4,10 +4,10 @@
 #include "vcm/vcm.h"
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
+
+#include "support/run_cli.h"
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -49,9 +49,8 @@ TEST(Estimate, OneLibraryCallWritesTheBytesOfTheCli) {
   fs::create_directories(folder);
   const std::string input = std::string(VCM_SOURCE_DIR) + "/examples/data/fandisk.xyz";
   const fs::path from_cli = folder / "cli.ply", from_library = folder / "library.ply";
-  const std::string command = std::string(VCM_CLI_PATH) + " estimate " + input + " -o " + from_cli.string() +
-                              " --kernel hat -r 0.05 2>/dev/null";
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  const vcm::testing::RunResult cli = vcm::testing::run_vcm("estimate " + input + " -o " + from_cli.string() + " --kernel hat -r 0.05");
+  ASSERT_EQ(cli.exit_code, 0) << cli.output;
   const vcm::PointCloud cloud = vcm::read_point_cloud(input);
   const vcm::Estimates estimates = vcm::estimate(cloud.positions, {.convolution_radius = 0.05, .kernel = vcm::Kernel::Hat});
   vcm::write_point_cloud(from_library.string(), vcm::estimate_columns(estimates), vcm::estimate_table(cloud.positions, estimates));
