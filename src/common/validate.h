@@ -2,10 +2,7 @@
 // Each throws std::invalid_argument whose message names the parameter (CLI exit code 1).
 #pragma once
 
-#include "vcm/covariance/voronoi_covariance.h"
 #include "vcm/types.h"
-
-#include <cstdio>
 
 #include <cmath>
 #include <stdexcept>
@@ -20,23 +17,17 @@ inline void validate_points(const Points& points, Eigen::Index minimum = 4) {
   if (!points.allFinite()) throw std::invalid_argument("points: a coordinate is not finite");
 }
 
+/// One entry per point: "name: N entries for P points" otherwise.
+inline void validate_size(const char* name, std::size_t size, Eigen::Index point_count) {
+  if (size != static_cast<std::size_t>(point_count))
+    throw std::invalid_argument(std::string(name) + ": " + std::to_string(size) + " entries for " +
+                                std::to_string(point_count) + " points");
+}
+
 inline void validate_positive(double value, const char* name) {
   if (!(value > 0.0) || !std::isfinite(value))
     throw std::invalid_argument(std::string(name) + " must be a positive finite number, got " +
                                 std::to_string(value));
-}
-
-// V(p) grows as R⁵ (eq. 2.1) and the convolution adds many of them: outside this range R⁵
-// overflows to inf or underflows to 0 (and squared distances to denormals), and NaN follows.
-inline void validate_offset_radius(double offset_radius) {
-  validate_positive(offset_radius, "offset_radius");
-  if (offset_radius < kSmallestOffsetRadius || offset_radius > kLargestOffsetRadius) {
-    char message[160];
-    std::snprintf(message, sizeof message,
-                  "offset_radius must lie within [%g, %g] (V grows as R^5), got %g: rescale the "
-                  "coordinates", kSmallestOffsetRadius, kLargestOffsetRadius, offset_radius);
-    throw std::invalid_argument(message);
-  }
 }
 
 }  // namespace vcm::detail

@@ -17,9 +17,7 @@ namespace vcm {
 
 CovarianceList convolve(const Points& points, const CovarianceList& vcm, double convolution_radius,
                         const ConvolveOptions& options) {
-  if (static_cast<std::size_t>(points.rows()) != vcm.size())
-    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " +
-                                std::to_string(points.rows()) + " points");
+  detail::validate_size("vcm", vcm.size(), points.rows());
   detail::validate_points(points, 1);
   for (std::size_t i = 0; i < vcm.size(); ++i)
     if (!vcm[i].allFinite()) throw std::invalid_argument("vcm: matrix " + std::to_string(i) + " has a non-finite entry");

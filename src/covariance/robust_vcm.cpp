@@ -3,7 +3,7 @@
 #include "vcm/covariance/robust_vcm.h"
 
 #include "common/parallel.h"
-#include "common/validate.h"
+#include "covariance/validate_offset_radius.h"
 #include "spatial/spatial_order.h"
 #include "vcm/spatial/kd_tree.h"
 #include "vcm/voronoi/convex_cell.h"

@@ -2,7 +2,7 @@
 #include "vcm/covariance/voronoi_covariance.h"
 
 #include "common/parallel.h"
-#include "common/validate.h"
+#include "covariance/validate_offset_radius.h"
 #include "spatial/spatial_order.h"
 #include "vcm/covariance/cell_second_moment.h"
 #include "vcm/spatial/kd_tree.h"

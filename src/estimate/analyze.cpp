@@ -1,6 +1,8 @@
 // src/estimate/analyze.cpp — §7.2 steps 2a–2c for every point.
 #include "vcm/estimate/analyze.h"
 
+#include "common/validate.h"
+
 #include "common/parallel.h"
 
 #include <Eigen/Eigenvalues>
@@ -12,9 +14,7 @@
 namespace vcm {
 
 Analysis analyze(const Points& points, const CovarianceList& convolved, const AnalyzeOptions& options) {
-  if (static_cast<std::size_t>(points.rows()) != convolved.size())
-    throw std::invalid_argument("convolved: " + std::to_string(convolved.size()) + " matrices for " +
-                                std::to_string(points.rows()) + " points");
+  detail::validate_size("convolved", convolved.size(), points.rows());
   const Eigen::Index count = points.rows();
   Analysis analysis;
   analysis.eigenvalues.resize(count, 3);

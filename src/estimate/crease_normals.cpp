@@ -1,6 +1,8 @@
 // src/estimate/crease_normals.cpp — see the header.
 #include "vcm/estimate/crease_normals.h"
 
+#include "common/validate.h"
+
 #include "common/biweight.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
@@ -48,11 +50,9 @@ bool solve_plane(const std::vector<Eigen::Vector3d>& coordinates, const std::vec
 Points crease_normals(const Points& points, const Points& normals, const Eigen::VectorXi& edge, double convolution_radius,
                       const CreaseNormalOptions& options) {
   const Eigen::Index count = points.rows();
-  if (normals.rows() != count || edge.size() != count)
-    throw std::invalid_argument("normals, edge: " + std::to_string(normals.rows()) + " and " + std::to_string(edge.size()) +
-                                " rows for " + std::to_string(count) + " points");
-  if (!(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
-    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
+  detail::validate_size("normals", static_cast<std::size_t>(normals.rows()), count);
+  detail::validate_size("edge", static_cast<std::size_t>(edge.size()), count);
+  detail::validate_positive(convolution_radius, "convolution_radius");
   if (options.max_fit_points < 3)
     throw std::invalid_argument("max_fit_points must be >= 3, got " + std::to_string(options.max_fit_points));
   detail::check_threads(options.threads);

@@ -1,5 +1,8 @@
 // src/estimate/curvature.cpp — §6, eq. 6.10, with the corrections derived in docs/method.md.
 #include "vcm/estimate/curvature.h"
+#include "estimate/second_order_inversion.h"
+
+#include "estimate/validate_analysis.h"
 
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
@@ -53,14 +56,9 @@ Covariance from_analysis(const Analysis& analysis, Eigen::Index i) {
 Curvature curvature(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
                     double convolution_radius, const CurvatureOptions& options) {
   const Eigen::Index count = points.rows();
-  if (vcm.size() != static_cast<std::size_t>(count))
-    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " + std::to_string(count) + " points");
-  if (analysis.eigenvalues.rows() != count || analysis.normals.rows() != count ||
-      analysis.middle_directions.rows() != count || analysis.edge_directions.rows() != count)
-    throw std::invalid_argument("analysis: " + std::to_string(analysis.eigenvalues.rows()) + " rows for " +
-                                std::to_string(count) + " points");
-  if (options.kernel != Kernel::Knn && !(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
-    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
+  detail::validate_size("vcm", vcm.size(), count);
+  detail::validate_analysis(analysis, count);
+  if (options.kernel != Kernel::Knn) detail::validate_positive(convolution_radius, "convolution_radius");
   if (options.kernel == Kernel::Knn && options.neighbor_count < 1)
     throw std::invalid_argument("neighbor_count must be >= 1, got " + std::to_string(options.neighbor_count));
   detail::check_threads(options.threads);

@@ -1,6 +1,8 @@
 // src/estimate/features.cpp — §7.1.1, §7.2, §7.2.1 and the open-border rule of docs/method.md.
 #include "vcm/estimate/features.h"
 
+#include "estimate/validate_analysis.h"
+
 #include "common/parallel.h"
 #include "spatial/leaf_radius_search.h"
 #include "vcm/spatial/kd_tree.h"
@@ -423,16 +425,10 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
 Features features(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
                   double convolution_radius, const FeatureOptions& options) {
   const Eigen::Index count = points.rows();
-  if (vcm.size() != static_cast<std::size_t>(count))
-    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " + std::to_string(count) + " points");
-  if (analysis.eigenvalues.rows() != count || analysis.normals.rows() != count ||
-      analysis.edge_directions.rows() != count || analysis.edge_scores.size() != count)
-    throw std::invalid_argument("analysis: " + std::to_string(analysis.eigenvalues.rows()) + " rows for " +
-                                std::to_string(count) + " points");
-  if (!(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
-    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
-  if (!(options.threshold > 0.0 && std::isfinite(options.threshold)))
-    throw std::invalid_argument("threshold must be a positive number, got " + std::to_string(options.threshold));
+  detail::validate_size("vcm", vcm.size(), count);
+  detail::validate_analysis(analysis, count);
+  detail::validate_positive(convolution_radius, "convolution_radius");
+  detail::validate_positive(options.threshold, "threshold");
   if (!(options.edge_ratio >= 1.0)) throw std::invalid_argument("edge_ratio must be >= 1, got " + std::to_string(options.edge_ratio));
   if (!(options.corner_threshold >= 0.0))
     throw std::invalid_argument("corner_threshold must be >= 0, got " + std::to_string(options.corner_threshold));

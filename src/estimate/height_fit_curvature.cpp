@@ -1,6 +1,8 @@
 // src/estimate/height_fit_curvature.cpp — see the header.
 #include "vcm/estimate/height_fit_curvature.h"
 
+#include "estimate/validate_analysis.h"
+
 #include "common/biweight.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
@@ -120,16 +122,10 @@ int median_ball_count(const KdTree& tree, const Points& points, double radius) {
 HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
                                const Curvature& fallback, const HeightFitOptions& options) {
   const Eigen::Index count = points.rows();
-  if (analysis.normals.rows() != count || analysis.middle_directions.rows() != count ||
-      analysis.edge_directions.rows() != count)
-    throw std::invalid_argument("analysis: " + std::to_string(analysis.normals.rows()) + " rows for " +
-                                std::to_string(count) + " points");
-  if (fallback.k1.size() != count || fallback.k2.size() != count || fallback.d1.rows() != count ||
-      fallback.d2.rows() != count)
-    throw std::invalid_argument("fallback: " + std::to_string(fallback.k1.size()) + " rows for " +
-                                std::to_string(count) + " points");
-  if (options.kernel != Kernel::Knn && !(convolution_radius > 0.0 && std::isfinite(convolution_radius)))
-    throw std::invalid_argument("convolution_radius must be a positive number, got " + std::to_string(convolution_radius));
+  detail::validate_analysis(analysis, count);
+  for (const Eigen::Index rows : {fallback.k1.rows(), fallback.k2.rows(), fallback.d1.rows(), fallback.d2.rows()})
+    detail::validate_size("fallback", static_cast<std::size_t>(rows), count);
+  if (options.kernel != Kernel::Knn) detail::validate_positive(convolution_radius, "convolution_radius");
   if (options.kernel == Kernel::Knn && options.neighbor_count < 6)
     throw std::invalid_argument("neighbor_count must be >= 6 for a quadric fit, got " +
                                 std::to_string(options.neighbor_count));

@@ -1,6 +1,8 @@
 // src/montecarlo/analyze_nd.cpp — see include/vcm/montecarlo/analyze_nd.h.
 #include "vcm/montecarlo/analyze_nd.h"
 
+#include "common/validate.h"
+
 #include "common/parallel.h"
 
 #include <Eigen/Eigenvalues>
@@ -11,9 +13,7 @@
 namespace vcm {
 
 AnalysisNd analyze_nd(const PointsNd& points, const CovarianceListNd& convolved, const AnalyzeNdOptions& options) {
-  if (convolved.size() != static_cast<std::size_t>(points.rows()))
-    throw std::invalid_argument("convolved: " + std::to_string(convolved.size()) + " matrices for " +
-                                std::to_string(points.rows()) + " points");
+  detail::validate_size("convolved", convolved.size(), points.rows());
   const Eigen::Index count = points.rows(), dimension = points.cols();
   for (const Eigen::MatrixXd& matrix : convolved)
     if (matrix.rows() != dimension || matrix.cols() != dimension)

@@ -14,9 +14,7 @@ namespace vcm {
 CovarianceListNd convolve_nd(const PointsNd& points, const CovarianceListNd& vcm, double convolution_radius,
                              const ConvolveNdOptions& options) {
   if (points.rows() < 1) throw std::invalid_argument("points: 0 given, at least 1 is needed");
-  if (vcm.size() != static_cast<std::size_t>(points.rows()))
-    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " +
-                                std::to_string(points.rows()) + " points");
+  detail::validate_size("vcm", vcm.size(), points.rows());
   const Eigen::Index dimension = points.cols();
   for (const Eigen::MatrixXd& matrix : vcm)
     if (matrix.rows() != dimension || matrix.cols() != dimension)

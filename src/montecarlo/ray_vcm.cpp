@@ -5,6 +5,7 @@
 // clipped cell integrated on the dense direction set; (4) the certified rays, exact ρ(ω), whose
 // difference from the clipped cell corrects it. Copies share their site's V.
 #include "vcm/montecarlo/ray_vcm.h"
+#include "montecarlo/stratified_directions.h"
 
 #include "common/parallel.h"
 #include "common/validate.h"

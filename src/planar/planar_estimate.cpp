@@ -67,9 +67,7 @@ double planar_corner_score(double angle, double radius_ratio) {
 
 PlanarEstimate planar_estimate(const Points2& points, const CovarianceList2& vcm, double convolution_radius,
                                const PlanarEstimateOptions& options) {
-  if (vcm.size() != static_cast<std::size_t>(points.rows()))
-    throw std::invalid_argument("vcm: " + std::to_string(vcm.size()) + " matrices for " +
-                                std::to_string(points.rows()) + " points");
+  detail::validate_size("vcm", vcm.size(), points.rows());
   detail::validate_positive(convolution_radius, "convolution_radius");
   if (!(options.min_angle_degrees > 0.0 && options.min_angle_degrees <= 180.0))
     throw std::invalid_argument("min_angle_degrees must lie in (0, 180], got " + std::to_string(options.min_angle_degrees));

@@ -1,6 +1,7 @@
 // tests/estimate/curvature_test.cpp — principal curvatures (§6, eq. 6.10) against closed forms:
 // the exact cap integrals of the sphere and the cylinder, and sampled spheres, cylinders and tori.
 #include "vcm/estimate/curvature.h"
+#include "estimate/second_order_inversion.h"
 
 #include "support/analytic_surfaces.h"
 #include "support/shapes.h"

@@ -2,6 +2,7 @@
 // distances whatever the first clips, convergence to compute_vcm (3D) and planar_vcm (2D) faster
 // than 1/√M, stratified directions, thread independence.
 #include "vcm/montecarlo/ray_vcm.h"
+#include "montecarlo/stratified_directions.h"
 
 #include "monte_carlo_test_support.h"
 #include "vcm/covariance/voronoi_covariance.h"

@@ -64,11 +64,4 @@ struct RayVcmOptions {
 [[nodiscard]] CovarianceListNd ray_vcm(const PointsNd& points, double offset_radius,
                                        const RayVcmOptions& options = {});
 
-namespace detail {
-/// The M certified directions ray_vcm() uses for point `stream` with `seed`, M by d (unit rows):
-/// the fixed set under the first random rotation drawn from (seed, stream). Exposed for the tests.
-[[nodiscard]] Eigen::MatrixXd stratified_directions(int dimension, int direction_count, std::uint64_t seed,
-                                                    std::uint64_t stream);
-}  // namespace detail
-
 }  // namespace vcm
