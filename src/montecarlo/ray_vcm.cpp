@@ -9,7 +9,7 @@
 
 #include "common/parallel.h"
 #include "common/validate.h"
-#include "montecarlo/copy_groups.h"
+#include "common/copy_groups.h"
 #include "montecarlo/random_nd.h"
 #include "vcm/montecarlo/kd_tree_nd.h"
 

@@ -6,6 +6,8 @@
 // copies receive their representative's list.
 #include "delaunay_neighbors_2d.h"
 
+#include "common/copy_groups.h"
+
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -30,26 +32,13 @@ DelaunayNeighbors2 delaunay_neighbors_2d(const Points2& points) {
   const auto row_count = static_cast<std::size_t>(points.rows());
   DelaunayNeighbors2 result;
   // (1)
-  std::vector<Eigen::Index> order(row_count);
-  std::iota(order.begin(), order.end(), Eigen::Index{0});
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    if (points(a, 0) != points(b, 0)) return points(a, 0) < points(b, 0);
-    if (points(a, 1) != points(b, 1)) return points(a, 1) < points(b, 1);
-    return a < b;
-  });
-  result.site_of.resize(row_count);
-  result.copy_count.resize(row_count);
-  std::vector<std::pair<Kernel::Point_2, Eigen::Index>> sites;
-  for (std::size_t begin = 0; begin < row_count;) {
-    std::size_t end = begin + 1;
-    while (end < row_count && points.row(order[end]) == points.row(order[begin])) ++end;
-    for (std::size_t k = begin; k < end; ++k) {
-      result.site_of[static_cast<std::size_t>(order[k])] = order[begin];
-      result.copy_count[static_cast<std::size_t>(order[k])] = static_cast<int>(end - begin);
-    }
-    sites.emplace_back(Kernel::Point_2(points(order[begin], 0), points(order[begin], 1)), order[begin]);
-    begin = end;
-  }
+  const std::vector<Eigen::Index> order = lexicographic_order(points);
+  CopyGroups groups = copy_groups(points, order);
+  result.site_of = std::move(groups.site_of);
+  result.copy_count = std::move(groups.copy_count);
+  std::vector<std::pair<Kernel::Point_2, Eigen::Index>> sites;  // the representatives, in lexicographic order
+  for (const Eigen::Index row : order)
+    if (result.site_of[static_cast<std::size_t>(row)] == row) sites.emplace_back(Kernel::Point_2(points(row, 0), points(row, 1)), row);
   // (2)
   Delaunay triangulation;
   const std::size_t site_count = sites.size();

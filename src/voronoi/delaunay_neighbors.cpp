@@ -11,6 +11,7 @@
 #include "vcm/voronoi/delaunay_neighbors.h"
 
 #include "common/parallel.h"
+#include "common/copy_groups.h"
 #include "common/validate.h"
 #include "spatial/nearest_other_distances.h"
 
@@ -58,64 +59,20 @@ using CellHandle = Delaunay::Cell_handle;
 
 constexpr int kLockGridCellsPerAxis = 50;  // CGAL's examples use 50; 125k locks for any cloud size
 
-// Step 1 output: the sites, one per group of rows with equal coordinates.
-struct Sites {
-  std::vector<Eigen::Index> site_of;          // #P: smallest row of the group
-  std::vector<int> copy_count;                // #P: size of the group
-  std::vector<Eigen::Index> representatives;  // the smallest row of each group, in row order
-  bool has_copies = false;
+// Step 1 output: the sites, one per group of rows with equal coordinates (common/copy_groups.h),
+// and the smallest row of each group, in row order.
+struct Sites : detail::CopyGroups {
+  std::vector<Eigen::Index> representatives;
 };
 
-// Lexicographic order of the rows by (x, y, z), ties by row. Sorting (x, row) pairs first keeps
-// the comparisons in contiguous memory; the rare runs of equal x are then ordered by (y, z, row).
-std::vector<Eigen::Index> lexicographic_order(const Points& points) {
-  std::vector<std::pair<double, Eigen::Index>> keyed(static_cast<std::size_t>(points.rows()));
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const tbb::blocked_range<std::size_t>& rows) {
-    for (std::size_t i = rows.begin(); i != rows.end(); ++i) keyed[i] = {points(static_cast<Eigen::Index>(i), 0), static_cast<Eigen::Index>(i)};
-  });
-  tbb::parallel_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) {
-    return a.first < b.first || (!(b.first < a.first) && a.second < b.second);
-  });
-  std::vector<Eigen::Index> order(keyed.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, keyed.size(), 16384), [&](const tbb::blocked_range<std::size_t>& ranks) {
-    for (std::size_t k = ranks.begin(); k != ranks.end(); ++k) order[k] = keyed[k].second;
-  });
-  for (std::size_t begin = 0; begin < keyed.size();) {
-    std::size_t end = begin + 1;
-    while (end < keyed.size() && keyed[end].first == keyed[begin].first) ++end;  // == : -0.0 and 0.0 tie
-    if (end - begin > 1)
-      std::sort(order.begin() + static_cast<std::ptrdiff_t>(begin), order.begin() + static_cast<std::ptrdiff_t>(end),
-                [&](Eigen::Index a, Eigen::Index b) {
-                  if (points(a, 1) != points(b, 1)) return points(a, 1) < points(b, 1);
-                  if (points(a, 2) != points(b, 2)) return points(a, 2) < points(b, 2);
-                  return a < b;
-                });
-    begin = end;
-  }
-  return order;
-}
-
 Sites group_duplicates(const Points& points) {
-  const std::vector<Eigen::Index> order = lexicographic_order(points);
   Sites sites;
-  sites.site_of.resize(order.size());
-  sites.copy_count.resize(order.size());
-  for (std::size_t begin = 0; begin < order.size();) {
-    std::size_t end = begin + 1;
-    while (end < order.size() && points.row(order[end]) == points.row(order[begin])) ++end;
-    const Eigen::Index representative = order[begin];  // the smallest row: ties were ordered by row
-    for (std::size_t k = begin; k < end; ++k) {
-      sites.site_of[static_cast<std::size_t>(order[k])] = representative;
-      sites.copy_count[static_cast<std::size_t>(order[k])] = static_cast<int>(end - begin);
-    }
-    sites.has_copies = sites.has_copies || end - begin > 1;
-    begin = end;
-  }
+  static_cast<detail::CopyGroups&>(sites) = detail::copy_groups(points);
   // The representatives are the rows that are their own site, taken in row order: callers pass
   // spatially ordered rows (vcm::estimate sorts them), and the sites' nearest-neighbour queries then
   // read neighbouring memory (1M points: 0.6 s against 0.9 s in input order). CGAL sorts its input itself, and the
   // triangulation of sites in general position is unique.
-  for (std::size_t row = 0; row < order.size(); ++row)
+  for (std::size_t row = 0; row < sites.site_of.size(); ++row)
     if (sites.site_of[row] == static_cast<Eigen::Index>(row)) sites.representatives.push_back(static_cast<Eigen::Index>(row));
   return sites;
 }
