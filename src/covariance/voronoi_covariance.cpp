@@ -45,7 +45,7 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   detail::for_each_index(result.size(), options.threads, options.progress, [&](std::size_t k) {
     thread_local ConvexCell cell;
     const std::size_t i = order[k];
-    const VoronoiCellReport report = voronoi_cell(tree, static_cast<Eigen::Index>(i), offset_radius, cell);
+    const VoronoiCellReport report = voronoi_cell(points, tree, static_cast<Eigen::Index>(i), offset_radius, cell);
     // eq. 2.1: V(p) = ∫_{Vor(p) ∩ B(p,R)} (x − p)(x − p)ᵀ dx, with the cell centred at p.
     // Bit-identical copies share one cell; each receives an equal share.
     result[i] = cell_second_moment(cell, offset_radius) / (1.0 + report.duplicate_count);

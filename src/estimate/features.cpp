@@ -345,8 +345,7 @@ void mark_several_creases(const Points& points, double convolution_radius, const
 // kCoreSupport other core points within `support_radius`.
 constexpr int kCoreSupport = 3;
 
-std::vector<char> supported(const KdTree& tree, const std::vector<char>& core, double support_radius) {
-  const Points& points = tree.points();
+std::vector<char> supported(const Points& points, const KdTree& tree, const std::vector<char>& core, double support_radius) {
   std::vector<char> kept(core.size(), 0);
   std::vector<Neighbor> found;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -361,8 +360,7 @@ std::vector<char> supported(const KdTree& tree, const std::vector<char>& core, d
 }
 
 // The points within `reach` of a flagged point.
-std::vector<char> within_reach(const KdTree& tree, const std::vector<char>& flagged, double reach) {
-  const Points& points = tree.points();
+std::vector<char> within_reach(const Points& points, const KdTree& tree, const std::vector<char>& flagged, double reach) {
   std::vector<char> near(flagged.size(), 0);
   std::vector<Neighbor> found;
   for (Eigen::Index i = 0; i < points.rows(); ++i) {  // sequential: no two threads write one flag
@@ -402,15 +400,15 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
   // core point that pass the r test alone complete the band to ≈ r, where B(p, r) meets the
   // crease (the band of the paper's test). Isolated core points (noise) do not spread.
   const KdTree tree(points);
-  const std::vector<char> crease_support = supported(tree, core, 0.5 * convolution_radius);
-  const std::vector<char> near = within_reach(tree, crease_support, 0.75 * convolution_radius);
+  const std::vector<char> crease_support = supported(points, tree, core, 0.5 * convolution_radius);
+  const std::vector<char> near = within_reach(points, tree, crease_support, 0.75 * convolution_radius);
   // Corners likewise: B(p, r/2) of a point near a vertex may miss the vertex. And a corner is
   // where creases meet: within r of a supported crease core. The axes' isotropic spread under
   // noise is as scale-invariant as a corner's cone, and the crease test cancels it, the cone test
   // cannot.
   const std::vector<char> near_corner =
-      within_reach(tree, supported(tree, corner_core, 0.5 * convolution_radius), 0.75 * convolution_radius);
-  const std::vector<char> near_crease = within_reach(tree, crease_support, convolution_radius);
+      within_reach(points, tree, supported(points, tree, corner_core, 0.5 * convolution_radius), 0.75 * convolution_radius);
+  const std::vector<char> near_crease = within_reach(points, tree, crease_support, convolution_radius);
   for (std::size_t k = 0; k < count; ++k) {
     const bool crease = core[k] != 0 || (near[k] != 0 && above[k] != 0);
     const bool corner = near_crease[k] != 0 && (corner_core[k] != 0 || (near_corner[k] != 0 && cone_above[k] != 0));

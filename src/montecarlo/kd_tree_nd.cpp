@@ -3,7 +3,10 @@
 
 #include <nanoflann.hpp>
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace vcm {
 namespace {
@@ -24,7 +27,7 @@ struct PointsNdAdaptor {
 using Index = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointsNdAdaptor>,
                                                   PointsNdAdaptor, -1, std::size_t>;
 
-// nanoflann result-set concept that only counts the points closer than the radius.
+// nanoflann result-set concept that only counts the points closer than its bound.
 class CountResultSet {
  public:
   explicit CountResultSet(double squared_radius) : squared_radius_(squared_radius) {}
@@ -45,26 +48,35 @@ class CountResultSet {
 }  // namespace
 
 struct KdTreeNd::Impl {
-  explicit Impl(const PointsNd& points)
-      : adaptor{points},
+  explicit Impl(PointsNd own_points)
+      : points(std::move(own_points)),
+        adaptor{points},
         index(static_cast<int>(points.cols()), adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
     index.buildIndex();
   }
+  PointsNd points;  // owned: the adaptor and the index refer to it
   PointsNdAdaptor adaptor;
   Index index;
 };
 
-KdTreeNd::KdTreeNd(const PointsNd& points) {
+namespace {
+
+// nanoflann keeps distances strictly below its bound; the next double up makes the ball closed.
+double closed_bound(double radius) { return std::nextafter(radius * radius, std::numeric_limits<double>::infinity()); }
+
+}  // namespace
+
+KdTreeNd::KdTreeNd(PointsNd points) {
   if (points.rows() < 1) throw std::invalid_argument("KdTreeNd: points: at least 1 point is needed");
   if (points.cols() < 1) throw std::invalid_argument("KdTreeNd: points: at least 1 coordinate is needed");
-  impl_ = std::make_unique<Impl>(points);
+  impl_ = std::make_unique<Impl>(std::move(points));
 }
 KdTreeNd::~KdTreeNd() = default;
 KdTreeNd::KdTreeNd(KdTreeNd&&) noexcept = default;
 KdTreeNd& KdTreeNd::operator=(KdTreeNd&&) noexcept = default;
 
-const PointsNd& KdTreeNd::points() const { return impl_->adaptor.points; }
-int KdTreeNd::dimension() const { return static_cast<int>(impl_->adaptor.points.cols()); }
+const PointsNd& KdTreeNd::points() const { return impl_->points; }
+int KdTreeNd::dimension() const { return static_cast<int>(impl_->points.cols()); }
 
 Neighbor KdTreeNd::nearest(const double* query) const {
   std::size_t index = 0;
@@ -93,14 +105,14 @@ void KdTreeNd::within_radius(const double* query, double radius, std::vector<Nei
   matches.clear();
   nanoflann::SearchParams params;
   params.sorted = false;
-  impl_->index.radiusSearch(query, radius * radius, matches, params);
+  impl_->index.radiusSearch(query, closed_bound(radius), matches, params);
   result.resize(matches.size());
   for (std::size_t i = 0; i < matches.size(); ++i)
     result[i] = Neighbor{static_cast<Eigen::Index>(matches[i].first), matches[i].second};
 }
 
 std::size_t KdTreeNd::count_within_radius(const double* query, double radius) const {
-  CountResultSet counter(radius * radius);
+  CountResultSet counter(closed_bound(radius));
   nanoflann::SearchParams params;
   params.sorted = false;
   impl_->index.radiusSearchCustomCallback(query, counter, params);

@@ -49,15 +49,13 @@ constexpr std::size_t kLeafSize = 32;
 
 struct KdTree::Impl {
   explicit Impl(const Points& points)
-      : original(points),
-        row_of(detail::spatial_order(points)),
+      : row_of(detail::spatial_order(points)),
         sorted(morton_sorted(points, row_of)),
         adaptor{sorted},
         index(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
     index.buildIndex();
   }
   [[nodiscard]] Eigen::Index row(std::size_t sorted_index) const { return static_cast<Eigen::Index>(row_of[sorted_index]); }
-  const Points& original;
   std::vector<std::uint32_t> row_of;  // sorted position → the caller's row
   Points sorted;
   PointsAdaptor adaptor;
@@ -69,7 +67,6 @@ KdTree::~KdTree() = default;
 KdTree::KdTree(KdTree&&) noexcept = default;
 KdTree& KdTree::operator=(KdTree&&) noexcept = default;
 
-const Points& KdTree::points() const { return impl_->original; }
 
 Neighbor KdTree::nearest(const Eigen::Vector3d& query) const {
   std::size_t index = 0;

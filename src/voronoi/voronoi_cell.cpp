@@ -26,9 +26,8 @@ bool is_certified(const std::vector<Eigen::Vector3d>& certified, const Eigen::Ve
 
 }  // namespace
 
-VoronoiCellReport voronoi_cell(const KdTree& tree, Eigen::Index site, double offset_radius,
+VoronoiCellReport voronoi_cell(const Points& points, const KdTree& tree, Eigen::Index site, double offset_radius,
                                ConvexCell& cell, const VoronoiCellOptions& options) {
-  const Points& points = tree.points();
   const Eigen::Vector3d p = points.row(site).transpose();
   const double tolerance = kRelativeTolerance * offset_radius;
   // A bisector at distance |q|/2 ≥ √3·R misses the cube entirely.

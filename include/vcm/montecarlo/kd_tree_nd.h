@@ -17,8 +17,8 @@ namespace vcm {
 
 class KdTreeNd {
  public:
-  /// Builds the tree over `points` (not copied; they must outlive the tree). #P >= 1.
-  explicit KdTreeNd(const PointsNd& points);
+  /// Builds the tree over a copy of `points` (pass an rvalue to move them in). #P >= 1.
+  explicit KdTreeNd(PointsNd points);
   ~KdTreeNd();
   KdTreeNd(KdTreeNd&&) noexcept;
   KdTreeNd& operator=(KdTreeNd&&) noexcept;
@@ -31,13 +31,13 @@ class KdTreeNd {
   /// The `count` nearest points to `query`, closest first (fewer if the cloud is smaller).
   void nearest(const double* query, int count, std::vector<Neighbor>& result) const;
 
-  /// Every point with |p − query| < radius, in no particular order.
+  /// Every point with |p − query| ≤ radius (the closed ball, as KdTree), in no particular order.
   void within_radius(const double* query, double radius, std::vector<Neighbor>& result) const;
 
-  /// |{p : |p − query| < radius}| without listing them (Fig. 3 step 2b).
+  /// |{p : |p − query| ≤ radius}| without listing them (Fig. 3 step 2b).
   [[nodiscard]] std::size_t count_within_radius(const double* query, double radius) const;
 
-  [[nodiscard]] const PointsNd& points() const;
+  [[nodiscard]] const PointsNd& points() const;  //!< the tree's own copy
   [[nodiscard]] int dimension() const;
 
  private:

@@ -1,8 +1,7 @@
 // include/vcm/spatial/kd_tree.h — nearest-neighbour and radius queries on a point cloud.
 //
-// In: #P by 3 points (kept by reference: they must outlive the tree; the tree also holds a copy in
-// Morton order, 28 bytes per point, so that a query's points are close in memory). Out: indices
-// into them.
+// In: #P by 3 points (the tree keeps its own copy in Morton order, 28 bytes per point, so that a
+// query's points are close in memory; the caller's matrix may go away). Out: row indices into them.
 // nanoflann is hidden behind a PImpl; radii are true radii (not squared), distances returned are
 // squared and named so. Const queries may run concurrently from any number of threads.
 #pragma once
@@ -22,7 +21,7 @@ struct Neighbor {
 
 class KdTree {
  public:
-  /// Builds the tree over `points` (they must outlive the tree: points() returns them).
+  /// Builds the tree over `points` (copied: they need not outlive the tree).
   explicit KdTree(const Points& points);
   ~KdTree();
   KdTree(KdTree&&) noexcept;
@@ -39,8 +38,6 @@ class KdTree {
   /// Every point within `radius` of `query` (|p − query| ≤ radius), in no particular order.
   void within_radius(const Eigen::Vector3d& query, double radius,
                      std::vector<Neighbor>& result) const;
-
-  [[nodiscard]] const Points& points() const;
 
  private:
   struct Impl;
