@@ -4,6 +4,7 @@
 #include "estimate_command.h"
 #include "evaluate_command.h"
 #include "huge_pages.h"
+#include "render_command.h"
 #include "sample_command.h"
 #include "segment_command.h"
 #include "vcm/errors.h"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   const auto run_sample = vcm::cli::add_sample_command(app);
   const auto run_evaluate = vcm::cli::add_evaluate_command(app);
   const auto run_segment = vcm::cli::add_segment_command(app);
+  const auto run_render = vcm::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sample")) return run_sample();
     if (app.got_subcommand("evaluate")) return run_evaluate();
     if (app.got_subcommand("segment")) return run_segment();
+    if (app.got_subcommand("render")) return run_render();
     return 1;
   } catch (const std::invalid_argument& error) {
     std::fprintf(stderr, "vcm: %s\n", error.what());
