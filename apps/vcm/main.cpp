@@ -8,6 +8,7 @@
 #include "sample_command.h"
 #include "segment_command.h"
 #include "vcm/errors.h"
+#include "vcm/version.h"
 
 #include <CLI/CLI.hpp>
 
@@ -18,6 +19,7 @@
 int main(int argc, char** argv) {
   vcm::cli::run_with_huge_pages(argv);  // first: a re-execution starts the process over
   CLI::App app{"vcm: normals, curvature and sharp features of point clouds with the Voronoi covariance measure"};
+  app.set_version_flag("--version", vcm::build_description(), "Print the version and the build (SIMD width, MPI, libraries) and exit");
   app.require_subcommand(1);
   const auto run_estimate = vcm::cli::add_estimate_command(app);
   const auto run_sample = vcm::cli::add_sample_command(app);
