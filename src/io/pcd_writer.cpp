@@ -1,6 +1,8 @@
 // src/io/pcd_writer.cpp — PCD header and row formatting for write_point_cloud() (pcd_writer.h).
 #include "io/pcd_writer.h"
 
+#include "io/write_support.h"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -19,15 +21,6 @@ namespace {
 constexpr std::array<std::string_view, 6> float_fields{"x",        "y",        "z",
                                                        "normal_x", "normal_y", "normal_z"};
 
-template <class Scalar>
-char* store_little_endian(char* destination, Scalar value) {
-  std::memcpy(destination, &value, sizeof(Scalar));
-  if constexpr (std::endian::native == std::endian::big) {
-    std::reverse(destination, destination + sizeof(Scalar));
-  }
-  return destination + sizeof(Scalar);
-}
-
 /// value rounded to the nearest float (ties to even), ±inf beyond the float range (a double →
 /// float conversion out of range is undefined behaviour in C++).
 float round_to_float(double value) {
@@ -37,13 +30,6 @@ float round_to_float(double value) {
                      : -std::numeric_limits<float>::infinity();
   }
   return static_cast<float>(value);
-}
-
-/// The shortest text that reads back to value; NaN as "nan" whatever its sign bit.
-template <class Scalar>
-char* format_number(char* destination, char* end, Scalar value) {
-  if (std::isnan(value)) return std::copy_n("nan", 3, destination);
-  return std::to_chars(destination, end, value).ptr;
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 // the output only when everything succeeded.
 #include "vcm/io/write_point_cloud.h"
 
+#include "io/write_support.h"
+
 #include "io/pcd_writer.h"
 #include "vcm/errors.h"
 
@@ -34,6 +36,9 @@
 
 namespace vcm {
 namespace {
+
+using detail::format_number;
+using detail::store_little_endian;
 
 enum class OutputFormat { Ply, Csv, Pcd };
 
@@ -127,21 +132,6 @@ class ChunkedWriter {
   std::size_t used_ = 0;
 };
 
-template <class Scalar>
-char* store_little_endian(char* destination, Scalar value) {
-  std::memcpy(destination, &value, sizeof(Scalar));
-  if constexpr (std::endian::native == std::endian::big) {
-    std::reverse(destination, destination + sizeof(Scalar));
-  }
-  return destination + sizeof(Scalar);
-}
-
-/// The shortest text that reads back to value; NaN as "nan" whatever its sign bit.
-char* format_double(char* destination, char* end, double value) {
-  if (std::isnan(value)) return std::copy_n("nan", 3, destination);
-  return std::to_chars(destination, end, value).ptr;
-}
-
 char* format_integer(char* destination, char* end, double value) {
   return std::to_chars(destination, end, static_cast<std::int32_t>(value)).ptr;
 }
@@ -178,7 +168,7 @@ void check_arguments(const std::vector<OutputColumn>& columns,
                                std::floor(value) == value;
       if (!whole_int32) {
         char text[32];
-        *format_double(text, text + sizeof(text) - 1, value) = '\0';
+        *format_number(text, text + sizeof(text) - 1, value) = '\0';
         throw std::invalid_argument("write_point_cloud: integer column '" + name + "' holds " +
                                     text + " at row " + std::to_string(row) +
                                     " (0-based), not a whole int32");
@@ -270,7 +260,7 @@ void write_text_rows(ChunkedWriter& writer, const std::vector<OutputColumn>& col
       const double value = values(row, static_cast<Eigen::Index>(column));
       char* const end = position + max_value_chars;
       position = columns[column].integer ? format_integer(position, end, value)
-                                         : format_double(position, end, value);
+                                         : format_number(position, end, value);
     }
     *position++ = '\n';
     return position;
