@@ -33,5 +33,5 @@ for spec in curvature:bunny00 curvature:elephant features:fandisk features:blade
   echo "$kind $model" >>"$work/runs.txt"
 done
 "$python" "$here/paper_real.py" "$work/runs.txt" "$work/est.txt" "$n" "$fragments/paper_real.md" \
-  "$figures/paper_fig9_curvature.png" "$figures/paper_fig14_features.png"
+  "$figures/paper_fig9_curvature.png" "$figures/paper_fig14_features.png" "$vcm"
 echo "wrote docs/experiments/paper_real.md" >&2

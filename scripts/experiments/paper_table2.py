@@ -4,6 +4,8 @@ Usage: paper_table2.py RUNS.txt N OUT.md OUT.csv OUT.png FEATURES.ply
 import json
 import sys
 
+from vcm_render import render_tiles
+
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
@@ -142,24 +144,11 @@ for (noise, r) in PAPER:
         m, j, _, _ = results[(noise, r, "all")]
         w(f"| {noise} | {r} | {j['detected_to_real']['from_count']} | " + " | ".join(fmt(x) for x in m) + " |")
 w("\n![icosahedron edges](../figures/paper_table2_icosahedron.png)\n")
-w("Fig. 13-like: a random subset of the visible half of each cloud, detected edge points (--edges-only) "
-  "in red, the others in grey. Figures per row in `docs/experiments/paper_table2.csv`.\n")
+w("Fig. 13-like, drawn by `vcm render --color edge`: detected edge points (--edges-only) in red, the "
+  "others in grey. Figures per row in `docs/experiments/paper_table2.csv`.\n")
 open(out_md, "w").write("\n".join(lines) + "\n")
 
-fig = plt.figure(figsize=(15, 3.4))
-rng = np.random.default_rng(0)
-for i, (noise, r) in enumerate(PAPER):
-    e = read_ply(results[(noise, r, "edges-only")][3])
-    x, y, z, edge = e["x"], e["y"], e["z"], e["edge"] > 0
-    ax = fig.add_subplot(1, 5, i + 1, projection="3d")
-    el, az = np.radians(20), np.radians(30)
-    view = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
-    front = np.flatnonzero(x * view[0] + y * view[1] + z * view[2] > 0)  # the visible half of the convex shape
-    sub = front[rng.choice(len(front), size=min(len(front), 12000), replace=False)]
-    ax.scatter(x[sub], y[sub], z[sub], s=0.4, c=np.where(edge[sub], "red", "0.75"), depthshade=False)
-    ax.set_title(f"noise {noise}, r = {r}", fontsize=9)
-    ax.set_axis_off()
-    ax.view_init(elev=20, azim=30)
-    ax.set_box_aspect((1, 1, 1))
-plt.tight_layout()
-plt.savefig(out_png, dpi=110)
+# Drawn by `vcm render` (docs/render.md): edge points red over grey, the same view of every cloud.
+render_tiles(sys.argv[7], [(results[(noise, r, "edges-only")][3], f"noise {noise}, r = {r}",
+                            ["--color", "edge", "--view", "1,0.6,0.45", "--no-legend"]) for (noise, r) in PAPER],
+             out_png, width=420, height=400)

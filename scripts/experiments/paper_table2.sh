@@ -31,5 +31,5 @@ while read -r noise r; do
   done
 done <<<"$rows"
 "$python" "$here/paper_table2.py" "$work/runs.txt" "$n" "$fragments/paper_table2.md" \
-  "$fragments/paper_table2.csv" "$figures/paper_table2_icosahedron.png" "$work/features.ply"
+  "$fragments/paper_table2.csv" "$figures/paper_table2_icosahedron.png" "$work/features.ply" "$vcm"
 echo "wrote docs/experiments/paper_table2.md" >&2
