@@ -35,7 +35,7 @@ a = L.append
 a("## Fig. 9 and Figs. 1 / 14: real models\n")
 a("`bash scripts/experiments/paper_real.sh`. The paper's Horse, Max Planck, Caesar, Bimba and Nicolò "
   "clouds are not available here; we use the meshes of `examples/data/meshes` (CGAL's data, CC0: "
-  f"see its LICENSES.md), each sampled uniformly by area with {n:,} points (`vcm sample MESH --seed 1`), "
+  f"see examples/data/README.md), each sampled uniformly by area with {n:,} points (`vcm sample MESH --seed 1`), "
   "and `vcm estimate` with its defaults (r such that B(p, r) holds ~50 points, R = min(r, radius of ~50 samples) = r, --min-angle 30). "
   "Renderings: `vcm render` (docs/render.md), orthographic.\n")
 if n != 200000:
