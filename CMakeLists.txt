@@ -48,8 +48,9 @@ target_include_directories(vcm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(vcm PUBLIC Eigen3::Eigen
                           PRIVATE $<BUILD_INTERFACE:nanoflann::nanoflann> TBB::tbb CGAL::CGAL CGAL::TBB_support)
 # No fused multiply-add: the baseline x86-64 build has none, and the kernels that are also compiled
-# for AVX2 and AVX-512 (target_clones, picked at load time) must round every product as it does,
-# so that outputs do not depend on the CPU.
+# for AVX2 and AVX-512 (one function per instruction set with __attribute__((target)), picked at
+# run time by widest_simd(), src/common/simd.h) must round every product as it does, so that
+# outputs do not depend on the CPU.
 target_compile_options(vcm PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
 target_compile_definitions(vcm PRIVATE VCM_VERSION="${PROJECT_VERSION}")  # vcm::version(), `vcm --version`
 set_target_properties(vcm PROPERTIES POSITION_INDEPENDENT_CODE ON
