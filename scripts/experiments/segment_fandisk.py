@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Fandisk segmentation (paper §8, Fig. 16): scores `vcm segment` labels against the mesh's smooth
-patches and draws the figure.
+patches and draws the figure (the clouds drawn by `vcm render`, $VCM or build/vcm).
 
 Usage: segment_fandisk.py SEGMENTED TRUTH DIAGRAM RADIUS FIGURE [SUMMARY]
   SEGMENTED  `vcm segment` output (.ply or .csv with x y z edge corner geodesic_distance label)
@@ -10,7 +10,10 @@ Usage: segment_fandisk.py SEGMENTED TRUTH DIAGRAM RADIUS FIGURE [SUMMARY]
   FIGURE     PNG to write (ground truth, features, g, labels, persistence diagram)
   SUMMARY    optional file receiving the figures as "key value" lines
 """
+import os
+import subprocess
 import sys
+import tempfile
 
 import matplotlib
 
@@ -79,27 +82,35 @@ def main():
         with open(sys.argv[6], "w") as f:
             f.writelines(f"{key} {value}\n" for key, value in summary.items())
 
-    # The figure: 60k points drawn, seen from one side, as in Fig. 16.
-    rng = np.random.default_rng(0)
-    shown = rng.choice(len(labels), size=min(60000, len(labels)), replace=False)
-    x, y, z = cloud["x"][shown], cloud["y"][shown], cloud["z"][shown]
-    colors = plt.get_cmap("tab20")
-    fig = plt.figure(figsize=(20, 5.2))
+    # The figure, as in Fig. 16: four views of the cloud drawn by `vcm render` (docs/render.md), one
+    # side seen, and the persistence diagram. The mesh patches go to a cloud of their own, as its
+    # `label` column, so that the renderer's categorical colours draw them too.
+    vcm = os.environ.get("VCM", "build/vcm")
+    view = ["--view", "1,-0.8,0.6", "--up", "0,1,0", "--zoom", "1.3", "--width", "560", "--height", "480"]
     panels = [
-        ("(a) mesh patches (dihedral < 30°)", colors(patch[shown] % 20)),
-        ("(b) feature points (edge or corner)", np.where(((cloud["edge"] != 0) | (cloud["corner"] != 0))[shown, None],
-                                                         [[0.85, 0.1, 0.1, 1]], [[0.8, 0.8, 0.8, 1]])),
-        ("(c) g: geodesic distance to the features", plt.get_cmap("viridis")(
-            np.minimum(cloud["geodesic_distance"][shown] / np.percentile(cloud["geodesic_distance"], 99.5), 1))),
-        (f"(d) vcm segment: K = {labels.max() + 1}, ARI = {ari_interior:.3f}", colors(labels[shown] % 20)),
+        ("(a) mesh patches (dihedral < 30°)", "patches", ["--color", "label", "--no-legend"]),
+        ("(b) feature points (edge or corner)", sys.argv[1], ["--color", "features", "--no-legend"]),
+        ("(c) g: geodesic distance to the features", sys.argv[1],
+         ["--color", "geodesic_distance", "--range", f"0,{np.percentile(cloud['geodesic_distance'][np.isfinite(cloud['geodesic_distance'])], 99.5):.6g}"]),
+        (f"(d) vcm segment: K = {labels.max() + 1}, ARI = {ari_interior:.3f}", sys.argv[1], ["--color", "label", "--no-legend"]),
     ]
-    for k, (title, color) in enumerate(panels):
-        axis = fig.add_subplot(1, 5, k + 1, projection="3d")
-        axis.scatter(x, y, z, c=color, s=0.3, linewidths=0)
-        axis.view_init(elev=25, azim=-60)
-        axis.set_title(title, fontsize=10)
-        axis.set_axis_off()
-        axis.set_box_aspect((np.ptp(x), np.ptp(y), np.ptp(z)))
+    fig = plt.figure(figsize=(20, 5.2))
+    with tempfile.TemporaryDirectory() as folder:
+        patches_ply = os.path.join(folder, "patches.ply")
+        with open(patches_ply, "w") as f:
+            f.write(f"ply\nformat ascii 1.0\nelement vertex {len(labels)}\n")
+            f.write("".join(f"property double {name}\n" for name in ("x", "y", "z", "nx", "ny", "nz")))
+            f.write("property int label\nend_header\n")
+            columns = np.column_stack([cloud[name] for name in ("x", "y", "z", "nx", "ny", "nz")])
+            f.writelines(f"{' '.join(repr(float(v)) for v in row)} {int(p)}\n" for row, p in zip(columns, patch))
+        for k, (title, source, options) in enumerate(panels):
+            png = os.path.join(folder, f"panel{k}.png")
+            subprocess.run([vcm, "render", patches_ply if source == "patches" else source, "-o", png, *view, *options],
+                           check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            axis = fig.add_subplot(1, 5, k + 1)
+            axis.imshow(plt.imread(png))
+            axis.set_title(title, fontsize=10)
+            axis.set_axis_off()
     axis = fig.add_subplot(1, 5, 5)
     finite = np.isfinite(diagram["death"])
     axis.scatter(diagram["birth"][finite], diagram["death"][finite], s=8, c="tab:red", label="peaks (birth, death)")

@@ -30,6 +30,7 @@ tau_arguments=()
 [[ -n "${CAP:-}" ]] && tau_arguments+=(--distance-cap "$CAP")
 figure=${FIGURE:-docs/figures/segment_fandisk.png}
 here=$(dirname "$0")
+export VCM="${VCM:-$build_dir/vcm}"  # segment_fandisk.py draws the clouds with `vcm render`
 fail() { echo "segment_fandisk.sh: $*" >&2; exit 2; }
 [[ -x "$build_dir/vcm" ]] || fail "no vcm program in '$build_dir'"
 [[ -x "$build_dir/bench/segment_tool" ]] || fail "no bench/segment_tool in '$build_dir'"
