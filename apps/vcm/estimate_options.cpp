@@ -64,7 +64,7 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
       ->check(CLI::Range(1, 1000000))->capture_default_str();
   command.add_option("--robust", settings.robust_neighbors,
                      "delta-VCM: distance to the measure of the K nearest samples instead of the nearest one, "
-                     "against outliers (K >= 2, e.g. 30; measured 1.5-5x the plain run's time, docs/benchmarks.md \"Outliers\"; "
+                     "against outliers (K >= 2, e.g. 30; measured 2-5.4x the plain run's time, docs/benchmarks.md \"Outliers\"; "
                      "default: off)")
       ->check(CLI::Range(2, 1000));
   command.add_option("-j,--threads", settings.threads, "Worker threads (0 = all cores)")

@@ -10,7 +10,7 @@ enum class CellMethod {
   Delaunay,   //!< clip by the Delaunay neighbours from one global triangulation (CGAL, parallel)
   Certified,  //!< clip by nearest samples, then certify every vertex with nearest-neighbour
               //!< queries (docs/method.md, "The Voronoi cell, exact for any R"): no global structure, but each certificate query
-              //!< costs more the larger the empty ball — slow for large R (docs/benchmarks.md)
+              //!< costs more the larger the empty ball: slow for large R
 };
 
 /// The range of offset radii compute_vcm() accepts: V(p) ~ R⁵ and its sums stay finite and
