@@ -160,7 +160,6 @@ py::dict result_dict(const std::vector<vcm::OutputColumn>& columns, Eigen::Matri
 py::dict estimate(const py::handle& points_object, const PythonOptions& arguments) {
   const vcm::PointsNd points = points_from(points_object);
   const vcm::EstimateOptions options = arguments.library_options();
-  vcm::validate(options, static_cast<int>(points.cols()));
   auto [estimates, table] = without_gil([&] {
     vcm::Estimates estimates = points.cols() == 3 ? vcm::estimate(vcm::Points(points), options) : vcm::estimate(points, options);
     Eigen::MatrixXd table = vcm::estimate_table(points, estimates);

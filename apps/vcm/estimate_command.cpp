@@ -26,11 +26,10 @@ struct EstimateCommand {
 int run_estimate(const EstimateCommand& command) {
   const EstimateSettings& settings = command.settings;
   const EstimateOptions options = library_options(settings);
-  // Fail before the computation, not after it: options that do not apply, an output that is
-  // not .ply/.csv/.pcd in a writable folder.
-  if (settings.normals_only && (settings.dimension != 3 || options.method != VcmMethod::Exact)) validate(options, settings.dimension);
-  check_cloud_output_path("--output", command.output);
+  // Fail before the computation, not after it: options that do not apply (usage, as CLI11's own
+  // checks), then an output that is not .ply/.csv/.pcd in a writable folder.
   validate(options, settings.dimension);
+  check_cloud_output_path("--output", command.output);
   const auto start = std::chrono::steady_clock::now();
   const auto thread_limit = limit_threads(settings.threads);
   Eigen::MatrixXd table;

@@ -29,15 +29,9 @@
 namespace vcm {
 namespace {
 
-std::string number_text(double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-
 void check_positive(const char* option, const std::optional<double>& value) {
   if (value && !(*value > 0.0 && std::isfinite(*value)))
-    throw std::invalid_argument(std::string(option) + ": must be a positive number, got " + number_text(*value));
+    throw std::invalid_argument(std::string(option) + ": must be a positive number, got " + detail::number_text(*value));
 }
 
 template <class Integer>
@@ -258,6 +252,12 @@ void check_any_dimension_options(const EstimateOptions& options, int dimension) 
 
 }  // namespace
 
+std::string detail::number_text(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 const char* detail::method_name(VcmMethod method) {
   return method == VcmMethod::Exact ? "exact" : method == VcmMethod::MonteCarlo ? "monte-carlo" : "monte-carlo-paper";
 }
@@ -294,7 +294,7 @@ void validate(const EstimateOptions& options, int dimension) {
   check_range("--k", options.neighbor_count, 1, 1000000);
   if (options.robust_neighbors) check_range("--robust", *options.robust_neighbors, 2, 1000);
   if (!(options.min_angle >= 1e-6 && options.min_angle <= 180.0))
-    throw std::invalid_argument("--min-angle: Value " + number_text(options.min_angle) + " not in range 0.000001 to 180.000000");
+    throw std::invalid_argument("--min-angle: Value " + detail::number_text(options.min_angle) + " not in range 0.000001 to 180.000000");
   if (options.threshold && options.min_angle != EstimateOptions{}.min_angle)
     throw std::invalid_argument("--min-angle excludes --threshold");
   if (options.threads < 0)
@@ -317,7 +317,7 @@ void detail::check_points(const Eigen::Ref<const PointsNd>& points) {
     for (Eigen::Index k = 0; k < points.cols(); ++k)
       if (!std::isfinite(points(i, k)))
         throw std::invalid_argument("points: row " + std::to_string(i) + ": coordinate is not finite (" +
-                                    number_text(points(i, k)) + ")");
+                                    detail::number_text(points(i, k)) + ")");
 }
 
 detail::Radii detail::exact_radii(const Points& points, const EstimateOptions& options, const Report& report) {

@@ -20,6 +20,9 @@ struct Radii {
 /// --robust), each derivation reported. `points` in input order (suggest_radii samples by stride).
 [[nodiscard]] Radii exact_radii(const Points& points, const EstimateOptions& options, const Report& report);
 
+/// A number as the CLI's messages print it ("%g").
+[[nodiscard]] std::string number_text(double value);
+
 /// At least 4 rows, all finite; std::invalid_argument naming the row otherwise.
 void check_points(const Eigen::Ref<const PointsNd>& points);
 

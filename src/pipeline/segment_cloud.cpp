@@ -1,6 +1,7 @@
 // src/pipeline/segment_cloud.cpp — see include/vcm/pipeline/segment_cloud.h.
 #include "vcm/pipeline/segment_cloud.h"
 
+#include "pipeline/estimate_stages.h"
 #include "pipeline/report.h"
 #include "vcm/estimate/default_radii.h"
 
@@ -13,20 +14,16 @@ namespace vcm {
 namespace {
 
 void check_patch_options(const PatchOptions& options) {
-  const auto text = [](double value) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%g", value);
-    return std::string(buffer);
-  };
+  using detail::number_text;
   if (options.rips_radius && !(*options.rips_radius > 0.0 && std::isfinite(*options.rips_radius)))
-    throw std::invalid_argument("--rips-radius: must be a positive number, got " + text(*options.rips_radius));
+    throw std::invalid_argument("--rips-radius: must be a positive number, got " + number_text(*options.rips_radius));
   if (options.knn_graph && (*options.knn_graph < 1 || *options.knn_graph > 100000))
     throw std::invalid_argument("--knn-graph: Value " + std::to_string(*options.knn_graph) + " not in range 1 to 100000");
   if (options.knn_graph && options.rips_radius) throw std::invalid_argument("--knn-graph excludes --rips-radius");
   if (options.persistence && !(*options.persistence >= 0.0))
-    throw std::invalid_argument("--persistence: must be >= 0, got " + text(*options.persistence));
+    throw std::invalid_argument("--persistence: must be >= 0, got " + number_text(*options.persistence));
   if (options.distance_cap && !(*options.distance_cap > 0.0))
-    throw std::invalid_argument("--distance-cap: must be > 0 or inf, got " + text(*options.distance_cap));
+    throw std::invalid_argument("--distance-cap: must be > 0 or inf, got " + number_text(*options.distance_cap));
   if (options.min_size < 0) throw std::invalid_argument("--min-size: must be >= 0, got " + std::to_string(options.min_size));
 }
 
