@@ -27,7 +27,8 @@ set(VCM_READER_SOURCES
     ${VCM_ROOT}/src/io/ply_reader.cpp
     ${VCM_ROOT}/src/io/pcd_header.cpp
     ${VCM_ROOT}/src/io/pcd_reader.cpp
-    ${VCM_ROOT}/src/io/lzf.cpp)
+    ${VCM_ROOT}/src/io/lzf.cpp
+    ${VCM_ROOT}/src/io/las_reader.cpp)
 set(VCM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
 # The readers once, instrumented for coverage (fuzzer-no-link: libFuzzer's main comes with each target).
@@ -37,7 +38,7 @@ target_link_libraries(vcm_readers PUBLIC Eigen3::Eigen)
 target_compile_options(vcm_readers PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
                                            -fno-omit-frame-pointer)
 
-foreach(format ply xyz csv off pcd)
+foreach(format ply xyz csv off pcd las)
   add_executable(fuzz_read_${format} fuzz_read_${format}.cpp)
   target_link_libraries(fuzz_read_${format} PRIVATE vcm_readers)
   target_compile_options(fuzz_read_${format} PRIVATE ${VCM_FUZZ_FLAGS})

@@ -5,7 +5,7 @@
 # repository are only read); a finding is saved as build-fuzz/findings/<format>-crash-... and
 # fails the script. Replay one with: build-fuzz/fuzz_read_<format> FILE
 #   FUZZ_SECONDS   seconds per target (default 30)
-#   FUZZ_TARGETS   formats to run (default "ply xyz csv off pcd")
+#   FUZZ_TARGETS   formats to run (default "ply xyz csv off pcd las")
 #   FUZZ_JOBS      targets run side by side (default: the number of cores, at most 4)
 #   FUZZ_SEED      libFuzzer's -seed (default 1: the same run sequence every time, so a CI
 #                  failure can be replayed; 0 lets libFuzzer pick one)
@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${FUZZ_SECONDS:-30}"
 seed="${FUZZ_SEED:-1}"
-targets="${FUZZ_TARGETS:-ply xyz csv off pcd}"
+targets="${FUZZ_TARGETS:-ply xyz csv off pcd las}"
 jobs="${FUZZ_JOBS:-$(nproc)}"
 [ "$jobs" -gt 4 ] && jobs=4
 clang="$(command -v clang++-14 || command -v clang++ || true)"

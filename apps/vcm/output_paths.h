@@ -30,12 +30,12 @@ inline void check_output_folder(const std::string& output) {
     throw OutputError(output + ": cannot write (folder '" + folder.string() + "' is not writable)");
 }
 
-/// A point-cloud output: .ply, .csv or .pcd (std::invalid_argument naming `option`, exit 1,
+/// A point-cloud output: .ply, .csv, .pcd or .las (std::invalid_argument naming `option`, exit 1,
 /// otherwise) in a writable folder.
 inline void check_cloud_output_path(const std::string& option, const std::string& output) {
   const std::string extension = lower_extension(output);
-  if (extension != ".ply" && extension != ".csv" && extension != ".pcd")
-    throw std::invalid_argument(option + ": '" + output + "' must end in .ply, .csv or .pcd");
+  if (extension != ".ply" && extension != ".csv" && extension != ".pcd" && extension != ".las")
+    throw std::invalid_argument(option + ": '" + output + "' must end in .ply, .csv, .pcd or .las");
   check_output_folder(output);
 }
 

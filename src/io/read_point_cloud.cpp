@@ -1,11 +1,13 @@
 // src/io/read_point_cloud.cpp — format dispatch, and the text formats XYZ, CSV and OFF.
 //
 // Every reader gets the whole file in one buffer and parses numbers with std::from_chars; the
-// PLY reader lives in ply_reader.cpp, the PCD reader in pcd_reader.cpp. A first pass over the
-// lines counts the rows, so that the cloud is allocated once, and a count in a header (OFF) is
-// never trusted beyond that.
+// PLY reader lives in ply_reader.cpp, the PCD reader in pcd_reader.cpp, the LAS reader in
+// las_reader.cpp (.laz is refused here, by its extension). A first pass over the lines counts
+// the rows, so that the cloud is allocated once, and a count in a header (OFF) is never trusted
+// beyond that.
 #include "vcm/io/read_point_cloud.h"
 
+#include "io/las_reader.h"
 #include "io/pcd_reader.h"
 #include "io/ply_reader.h"
 #include "io/read_support.h"
@@ -30,7 +32,7 @@ using detail::quote_token;
 using detail::throw_input_error;
 using detail::trim_blanks;
 
-constexpr const char* accepted_extensions = ".ply, .xyz, .txt, .csv, .off, .pcd";
+constexpr const char* accepted_extensions = ".ply, .xyz, .txt, .csv, .off, .pcd, .las";
 
 std::string lower_case(std::string_view text) {
   std::string lowered(text);
@@ -286,6 +288,10 @@ PointCloud read_point_cloud(const std::string& path) {
     reader = read_off;
   } else if (extension == ".pcd") {
     reader = detail::read_pcd;
+  } else if (extension == ".las") {
+    reader = detail::read_las;
+  } else if (extension == ".laz") {
+    detail::throw_laz_error(path, "");
   } else if (extension.empty()) {
     throw InputError(
         path + ": no file extension to tell the format (accepted: " + accepted_extensions + ")");

@@ -1,5 +1,5 @@
-// src/io/write_point_cloud.cpp — PLY, CSV and PCD output through a temporary file that is
-// renamed (the PCD header and rows: pcd_writer.cpp).
+// src/io/write_point_cloud.cpp — PLY, CSV, PCD and LAS output through a temporary file that is
+// renamed (the PCD header and rows: pcd_writer.cpp; the LAS header and records: las_writer.cpp).
 //
 // Rows are formatted in blocks, in parallel (memcpy for binary, std::to_chars for text, which
 // gives the shortest text that reads back to the same double), gathered in row order into a 4 MiB
@@ -9,6 +9,7 @@
 
 #include "io/write_support.h"
 
+#include "io/las_writer.h"
 #include "io/pcd_writer.h"
 #include "vcm/errors.h"
 
@@ -40,7 +41,7 @@ namespace {
 using detail::format_number;
 using detail::store_little_endian;
 
-enum class OutputFormat { Ply, Csv, Pcd };
+enum class OutputFormat { Ply, Csv, Pcd, Las };
 
 /// A file "final_path.tmp-XXXXXX" next to the output. It is removed when this object goes away,
 /// unless commit() renamed it onto the output first.
@@ -279,15 +280,23 @@ void write_point_cloud(const std::string& path, const std::vector<OutputColumn>&
     format = OutputFormat::Csv;
   } else if (extension == ".pcd") {
     format = OutputFormat::Pcd;
+  } else if (extension == ".las") {
+    format = OutputFormat::Las;
   } else if (extension != ".ply") {
     throw OutputError(path + ": cannot write " +
                       (extension.empty() ? std::string("a file without extension")
                                          : "format '" + extension + "'") +
-                      " (accepted output extensions: .ply, .csv, .pcd)");
+                      " (accepted output extensions: .ply, .csv, .pcd, .las)");
   }
   check_arguments(columns, values);
   std::vector<detail::PcdColumn> pcd_fields;
   if (format == OutputFormat::Pcd) pcd_fields = detail::pcd_columns(columns);
+  detail::LasLayout las_layout;
+  detail::LasGrid las_grid;
+  if (format == OutputFormat::Las) {
+    las_layout = detail::las_layout(columns);
+    las_grid = detail::las_grid(las_layout, values);
+  }
 
   TemporaryOutput output(path);
   ChunkedWriter writer(output);
@@ -296,6 +305,12 @@ void write_point_cloud(const std::string& path, const std::vector<OutputColumn>&
     for (const OutputColumn& column : columns) header += (header.empty() ? "" : ",") + column.name;
     writer.append(header + "\n");
     write_text_rows(writer, columns, values, ',');
+  } else if (format == OutputFormat::Las) {
+    writer.append(detail::las_header(las_layout, las_grid, values.rows()));
+    write_rows(writer, values.rows(), las_layout.record_length,
+               [&](Eigen::Index row, char* position) {
+                 return detail::format_las_record(las_layout, las_grid, values, row, position);
+               });
   } else if (format == OutputFormat::Pcd) {
     writer.append(detail::pcd_header(pcd_fields, values.rows(), options.ascii));
     write_rows(writer, values.rows(), detail::pcd_row_bytes(pcd_fields, options.ascii),

@@ -85,7 +85,7 @@ TEST_F(SampleEvaluateCommand, BadArgumentsGiveTheirExitCodes) {
       {"sample dodecahedron -n 10 -o " + path("a.csv"), 1, "unknown shape 'dodecahedron'"},
       {"sample " + path("missing.off") + " -n 10 -o " + path("a.csv"), 2, "cannot open"},
       {"sample sphere -o " + path("a.csv"), 1, "count"},
-      {"sample sphere -n 10 -o " + path("a.txt"), 1, "must end in .ply, .csv or .pcd"},
+      {"sample sphere -n 10 -o " + path("a.txt"), 1, "must end in .ply, .csv, .pcd or .las"},
       {"sample sphere -n 10 --angle 5 -o " + path("a.csv"), 1, "--angle applies to folded-rectangle"},
       {"sample sphere -n 10 --diagonal-band -o " + path("a.csv"), 1, "--diagonal-band"},
       {"sample sphere -n 10 --noise -1 -o " + path("a.csv"), 1, "noise"},

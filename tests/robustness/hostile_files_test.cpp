@@ -49,6 +49,28 @@ class Bytes {
   std::string text_;
 };
 
+/// A LAS file (LAS 1.4 R15 §2.4) of four points of record format 0 (20 bytes) whose header
+/// claims `legacy_count` points, and for LAS 1.4 `count_14` in the 64-bit field.
+std::string las_file(unsigned minor, std::uint32_t legacy_count, std::uint64_t count_14) {
+  const std::size_t header_size = minor == 4 ? 375 : 227;
+  std::string bytes(header_size + 4 * 20, '\0');
+  const auto put = [&bytes](std::size_t at, auto value) {
+    const std::string raw = Bytes(false).put(value).text();
+    bytes.replace(at, raw.size(), raw);
+  };
+  bytes.replace(0, 4, "LASF");
+  bytes[24] = 1;
+  bytes[25] = static_cast<char>(minor);
+  put(94, static_cast<std::uint16_t>(header_size));
+  put(96, static_cast<std::uint32_t>(header_size));
+  put(105, std::uint16_t{20});
+  put(107, legacy_count);
+  for (std::size_t axis = 0; axis < 3; ++axis) put(131 + 8 * axis, 0.01);
+  if (minor == 4) put(247, count_14);
+  for (std::int32_t point = 0; point < 4; ++point) put(header_size + 20 * point + 4 * (point % 3), point * 100);
+  return bytes;
+}
+
 const std::string kXyzProperties = "property float x\nproperty float y\nproperty float z\n";
 const std::string kFourAsciiVertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
 
@@ -159,6 +181,10 @@ TEST_F(HostileFiles, ForgedCountsAreCheckedBeforeAnythingIsAllocated) {
        "expected 99999999999 vertices, file ends after 4"},
       {"OFF, negative count", "negative.off", "OFF\n-4 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n", 2,
        "invalid vertex count '-4'"},
+      {"LAS 1.2, 4e9 points", "billions.las", las_file(2, 4000000000U, 0), 2,
+       "truncated point data: the header says 4000000000 points of 20 bytes from byte 227, the file holds 4"},
+      {"LAS 1.4, 2^64 - 1 points", "largest.las", las_file(4, 0, ~std::uint64_t{0}), 2,
+       "truncated point data: the header says 18446744073709551615 points"},
   });
 }
 
@@ -199,7 +225,8 @@ TEST_F(HostileFiles, UnknownTypesKeywordsAndFormats) {
        ":7: duplicate property 'x'"},
       {"no vertex element", "novertex.ply", ply_header("ascii", "element face 0\nproperty list uchar int v\n"), 2,
        "no vertex element"},
-      {"unknown extension", "cloud.las", "LASF", 2, "unknown file extension '.las'"},
+      {"unknown extension", "cloud.e57", "ASTM-E57", 2, "unknown file extension '.e57'"},
+      {"LAZ (compressed LAS)", "cloud.laz", "LASF", 2, "LAZ is compressed LAS, which vcm does not read"},
       {"no extension", "cloud", kFourAsciiVertices, 2, "no file extension"},
   });
 }

@@ -22,6 +22,11 @@
 //               whose x, y or z is NaN (PCL's invalid points of organized clouds) are skipped and
 //               counted on stderr ("[vcm] scan.pcd: skipped 120 of 307200 points whose x, y or z
 //               is NaN"), so the rows are the valid points in file order; ±inf is an error
+//   .las        ASPRS LAS 1.0-1.4, point data record formats 0-10, uncompressed: x y z = record
+//               value × scale + offset (double); no extras (the other attributes are not read);
+//               VLRs and extra bytes skipped; LAS 1.4's 64-bit point count where set. .laz, or a
+//               format byte with LASzip's compression bit, is an InputError saying to decompress
+//               it first (laszip, pdal translate)
 #pragma once
 
 #include "vcm/io/point_cloud.h"
@@ -32,7 +37,8 @@ namespace vcm {
 
 /// Reads a point cloud, choosing the format by the file's extension.
 ///
-/// @param[in] path  file to read; its extension is one of .ply .xyz .txt .csv .off .pcd (any case)
+/// @param[in] path  file to read; its extension is one of .ply .xyz .txt .csv .off .pcd .las (any
+///                  case)
 /// @return positions #P by 3 and extras #P by E, rows in file order, #P >= 4
 /// @throws vcm::InputError with one line naming the file and, where one applies, the line:
 ///         "cloud.xyz:17: expected 3 or 6 numbers, got 2", "cloud.csv:5: non-numeric token 'abc'",

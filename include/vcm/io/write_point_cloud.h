@@ -1,7 +1,7 @@
 // include/vcm/io/write_point_cloud.h — write per-point columns (positions, estimates) to a file.
 //
-// In: column names and a #P by C matrix of values. Out: a .ply, .csv or .pcd file at path (the
-// extension, any case, picks the format), written whole or not at all: the bytes go to a
+// In: column names and a #P by C matrix of values. Out: a .ply, .csv, .pcd or .las file at path
+// (the extension, any case, picks the format), written whole or not at all: the bytes go to a
 // temporary file "path.tmp-XXXXXX" in the same folder, which is renamed onto path only once it
 // is complete and closed; on any failure it is removed (conventions.md, "Files").
 //   .ply  one "vertex" element, one property per column in order: "double" for a double column,
@@ -17,6 +17,11 @@
 //         SIZE 4 (float32, rounded to nearest): PCL's PointXYZ/PointNormal take only that, and
 //         Open3D 0.16 reads binary F 8 positions and normals as zeros. Every other double column
 //         is F 8 (exact), integer columns I 4. Write .ply or .csv for exact positions
+//   .las  LAS 1.4, point data record format 6, one Extra Bytes VLR: x y z are the record's X Y Z,
+//         quantized (one power-of-ten scale, a round offset near the box's centre per axis, each
+//         coordinate within scale/2 ≈ 1.7e-9 of the extent at most); every other column is an
+//         extra-bytes field of its name, double (data_type 10) or int32 (data_type 6) for an
+//         integer column, exact. options.ascii does not apply
 #pragma once
 
 #include <Eigen/Core>
@@ -39,7 +44,7 @@ struct WriteOptions {
 
 /// Writes one row per point, columns in the given order.
 ///
-/// @param[in] path     output file; extension .ply, .csv or .pcd (any case)
+/// @param[in] path     output file; extension .ply, .csv, .pcd or .las (any case)
 /// @param[in] columns  C column descriptions; names non-empty, unique, without blanks or commas
 /// @param[in] values   #P by C; integer columns must hold whole numbers in the int32 range
 /// @param[in] options  PLY and PCD encoding
@@ -49,7 +54,9 @@ struct WriteOptions {
 ///         file is left.
 /// @throws std::invalid_argument when values has not C columns, a name is invalid, or an
 ///         integer column holds a value that is not a whole int32 (NaN included), or (.pcd)
-///         when two columns get the same field name (nx and normal_x)
+///         when two columns get the same field name (nx and normal_x), or (.las) when there is no
+///         x, y or z column, an x y z is not finite, a name is longer than 32 bytes or there are
+///         more than 341 other columns
 void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                        const WriteOptions& options = {});
