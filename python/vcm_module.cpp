@@ -339,14 +339,14 @@ the CLI's estimate columns, "segment_count" (K), "persistence_threshold", "rips_
       "edges_only"_a = false, "rips_radius"_a = py::none(), "knn_graph"_a = py::none(), "persistence"_a = py::none(),
       "distance_cap"_a = py::none(), "min_size"_a = 0, "threads"_a = 0, "progress"_a = py::none(), "verbose"_a = false);
 
-  module.def("read", &read_cloud, R"doc(Reads a cloud with vcm's readers (.ply, .xyz/.txt, .csv, .off, .pcd).
+  module.def("read", &read_cloud, R"doc(Reads a cloud with vcm's readers (.ply, .xyz/.txt, .csv, .off, .pcd, .las).
 
 Returns a dict: "points" (N, 3) float64, then every other per-point property of the file by name
 (e.g. "nx", "red") as a 1-D float64 array. Raises vcm.InputError (a ValueError) naming the file and
 line on a bad file.)doc",
              "path"_a);
 
-  module.def("write", &write_cloud, R"doc(Writes points and estimates as `vcm estimate` does (.ply, .csv, .pcd).
+  module.def("write", &write_cloud, R"doc(Writes points and estimates as `vcm estimate` does (.ply, .csv, .pcd, .las).
 
 Columns: the positions (x y z), then every 1-D array of `estimates` of length N in the dict's order
 (integer arrays as int32 columns), so that the dict of vcm.estimate is written with exactly the

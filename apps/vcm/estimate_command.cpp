@@ -66,6 +66,7 @@ std::function<int()> add_estimate_command(CLI::App& app) {
   for (const char* feature_option : {"--threshold", "--min-angle", "--edges-only"})
     normals_only->excludes(estimate->get_option(feature_option));
   add_any_dimension_options(*estimate, command->settings);
+  add_tile_options(*estimate, command->settings);
   return [command] { return run_estimate(*command); };
 }
 

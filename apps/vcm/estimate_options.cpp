@@ -45,8 +45,8 @@ StageProgress terminal_progress() {
 }  // namespace
 
 void add_input_output_options(CLI::App& command, std::string& input, std::string& output) {
-  command.add_option("input", input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off, .pcd")->required();
-  command.add_option("-o,--output", output, "Output file: .ply (binary unless --ascii), .csv or .pcd")->required();
+  command.add_option("input", input, "Input cloud: .ply, .xyz/.txt, .csv (header), .off, .pcd, .las (uncompressed)")->required();
+  command.add_option("-o,--output", output, "Output file: .ply (binary unless --ascii), .csv, .pcd or .las (1.4, estimates as Extra Bytes)")->required();
 }
 
 void add_estimate_options(CLI::App& command, EstimateSettings& settings) {
@@ -99,6 +99,13 @@ void add_any_dimension_options(CLI::App& command, EstimateSettings& settings) {
       ->check(CLI::Range(2, 16))->capture_default_str();
 }
 
+void add_tile_options(CLI::App& command, EstimateSettings& settings) {
+  command.add_option("--tile-points", settings.tile_points,
+                     "Process the cloud in tiles of at most N points, each with the halo its estimates need "
+                     "(3.5r + max(2R, 1.5r) with R <= r): the same output in less memory (exact method in 3D; default: one piece)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+}
+
 EstimateOptions library_options(const EstimateSettings& settings) {
   EstimateOptions options;
   if (settings.offset_radius > 0.0) options.offset_radius = settings.offset_radius;
@@ -116,6 +123,7 @@ EstimateOptions library_options(const EstimateSettings& settings) {
   if (settings.samples > 0) options.samples = settings.samples;
   options.seed = settings.seed;
   options.threads = settings.threads;
+  if (settings.tile_points > 0) options.tile_points = static_cast<std::size_t>(settings.tile_points);
   options.progress = terminal_progress();
   options.log = [](std::string_view line) {
     std::fprintf(stderr, "[vcm] %.*s\n", static_cast<int>(line.size()), line.data());

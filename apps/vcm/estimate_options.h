@@ -34,6 +34,7 @@ struct EstimateSettings {
   std::int64_t samples = 0;         //!< --samples; 0 = the method's default
   std::uint64_t seed = 1;           //!< --seed
   int dimension = 3;                //!< --dimension D: read the first D coordinates
+  std::uint64_t tile_points = 0;    //!< --tile-points N; 0 = in one piece
 };
 
 /// Registers the INPUT positional and -o,--output, as every cloud-to-cloud subcommand takes them.
@@ -45,6 +46,9 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings);
 
 /// Registers --method, --samples, --seed and --dimension (`vcm estimate` only).
 void add_any_dimension_options(CLI::App& command, EstimateSettings& settings);
+
+/// Registers --tile-points (`vcm estimate` only).
+void add_tile_options(CLI::App& command, EstimateSettings& settings);
 
 /// The library's options for `settings`, reporting on stderr: each log line as "[vcm] <line>",
 /// progress bars when stderr is a terminal.

@@ -15,6 +15,7 @@
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
 #include "vcm/pipeline/segment_cloud.h"
+#include "vcm/pipeline/tiles.h"
 #include "vcm/render/png.h"
 #include "vcm/render/render.h"
 #include "vcm/types.h"

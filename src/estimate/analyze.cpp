@@ -23,7 +23,8 @@ Analysis analyze(const Points& points, const CovarianceList& convolved, const An
   analysis.edge_directions.resize(count, 3);
   analysis.edge_scores.resize(count);
   Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-  if (count > 0) centroid = points.colwise().mean();
+  if (options.orientation_centre) centroid = options.orientation_centre->transpose();
+  else if (count > 0) centroid = points.colwise().mean();
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     // §7.2 step 2a: diagonalise (QR iterations, accurate for the small eigenvalues too).

@@ -4,6 +4,7 @@
 #include "common/validate.h"
 
 #include "common/biweight.h"
+#include "common/coordinate_hash.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -70,10 +71,10 @@ Points crease_normals(const Points& points, const Points& normals, const Eigen::
     const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
     tree.within_radius(p, convolution_radius, samples);
     if (samples.size() < kFewestSamples) return;
-    const std::size_t used = std::min(samples.size(), static_cast<std::size_t>(options.max_fit_points));
+    detail::keep_hashed_subset(points, static_cast<std::size_t>(options.max_fit_points), samples);
     coordinates.clear();
-    for (std::size_t j = 0; j < used; ++j) {  // rows ⌊j · size / used⌋: an even stride
-      const Eigen::Vector3d offset = (points.row(samples[j * samples.size() / used].index).transpose() - p) / convolution_radius;
+    for (const Neighbor& sample : samples) {
+      const Eigen::Vector3d offset = (points.row(sample.index).transpose() - p) / convolution_radius;
       coordinates.emplace_back(offset.dot(t1), offset.dot(t2), offset.dot(n));
     }
     // Start from the plane of the kStartSamples nearest samples, which lie on p's own face unless p

@@ -62,9 +62,10 @@ Eigen::Vector3d fitted_normal(const std::vector<Eigen::Vector3d>& offsets, const
 // Nearest samples (within r) that decide whether p is on an open border.
 constexpr int kBorderNeighbors = 64;
 
-// Keeps, of `found` (every sample within some radius of x), the `count` nearest (ties by row), in
-// their order in `found`.
-void keep_nearest(int count, std::vector<Neighbor>& found) {
+// Keeps, of `found` (every sample within some radius of x), the `count` nearest, in their order in
+// `found`. Ties in distance (grids) go by position, x then y then z, so that the same samples are
+// kept whatever the cloud's order or tiling; exact duplicates, which offer one direction, by row.
+void keep_nearest(const Points& points, int count, std::vector<Neighbor>& found) {
   if (static_cast<int>(found.size()) <= count) return;
   // The count-th smallest distance: the squared distances are binned by a monotone map (a sample
   // in a lower bin is strictly nearer), the bin holding the count-th found from the counts, and
@@ -88,30 +89,37 @@ void keep_nearest(int count, std::vector<Neighbor>& found) {
   const int rank_in_bin = count - nearer_bins - 1;
   std::nth_element(distances.begin(), distances.begin() + rank_in_bin, distances.end());
   const double last = distances[static_cast<std::size_t>(rank_in_bin)];
-  // Then a pass that keeps the samples closer than it and, of those exactly at it, the ones with
-  // the smallest rows.
+  // Then a pass that keeps the samples closer than it and, of those exactly at it, the first ones
+  // by position.
   const auto closer = nearer_bins + std::count_if(distances.begin(), distances.end(), [&](double d) { return d < last; });
-  Eigen::Index last_row = std::numeric_limits<Eigen::Index>::max();  // every tie kept: the usual case
-  if (std::count(distances.begin(), distances.end(), last) > count - closer) {
-    thread_local std::vector<Eigen::Index> tied;
-    tied.clear();
-    for (const Neighbor& neighbor : found)
-      if (neighbor.squared_distance == last) tied.push_back(neighbor.index);
-    std::nth_element(tied.begin(), tied.begin() + (count - closer - 1), tied.end());
-    last_row = tied[static_cast<std::size_t>(count - closer - 1)];
+  if (std::count(distances.begin(), distances.end(), last) <= count - closer) {  // every tie kept: the usual case
+    std::erase_if(found, [&](const Neighbor& n) { return n.squared_distance > last; });
+    return;
   }
+  const auto before = [&](Eigen::Index a, Eigen::Index b) {
+    for (int axis = 0; axis < 3; ++axis)
+      if (points(a, axis) != points(b, axis)) return points(a, axis) < points(b, axis);
+    return a < b;
+  };
+  thread_local std::vector<Eigen::Index> tied;
+  tied.clear();
+  for (const Neighbor& neighbor : found)
+    if (neighbor.squared_distance == last) tied.push_back(neighbor.index);
+  std::nth_element(tied.begin(), tied.begin() + (count - closer - 1), tied.end(), before);
+  const Eigen::Index last_tied = tied[static_cast<std::size_t>(count - closer - 1)];
   std::erase_if(found, [&](const Neighbor& n) {
-    return n.squared_distance > last || (n.squared_distance == last && n.index > last_row);
+    return n.squared_distance > last || (n.squared_distance == last && before(last_tied, n.index));
   });
 }
 
-// For each point of a leaf of `search`, the `count` samples nearest to it within `radius` (ties by
-// row), in the search's order. The points within a guessed reach are collected for the whole leaf
+// For each point of a leaf of `search` (over `points`), the `count` samples nearest to it within
+// `radius` (ties by position), in the search's order. The points within a guessed reach are collected for the whole leaf
 // and the nearest kept, the reach growing until every point of the leaf has `count` samples or
 // it is `radius`. `guess` carries a reach from one leaf to the next (neighbouring leaves have
 // similar densities): just beyond the farthest kept sample, so one search usually suffices. It
 // changes the work, not the result: the kept samples, and their order, do not depend on it.
-void nearest_within(const detail::LeafRadiusSearch& search, std::size_t leaf, int count, double radius, double& guess,
+void nearest_within(const Points& points, const detail::LeafRadiusSearch& search, std::size_t leaf, int count,
+                    double radius, double& guess,
                     std::array<std::vector<Neighbor>, detail::kSearchLanes>& found) {
   const std::size_t queries = search.leaf_rows(leaf).size();
   double reach = std::min(radius, guess > 0.0 ? guess : radius);
@@ -124,7 +132,7 @@ void nearest_within(const detail::LeafRadiusSearch& search, std::size_t leaf, in
   }
   double farthest = 0.0;
   for (std::size_t q = 0; q < queries; ++q) {
-    keep_nearest(count, found[q]);
+    keep_nearest(points, count, found[q]);
     for (const Neighbor& neighbor : found[q]) farthest = std::max(farthest, neighbor.squared_distance);
   }
   if (farthest > 0.0) guess = 1.12 * std::sqrt(farthest);
@@ -460,7 +468,7 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
         thread_local std::array<std::vector<Neighbor>, detail::kSearchLanes> found;
         thread_local std::vector<Eigen::Vector3d> offsets;  // q − p for the neighbours q (p included)
         thread_local double reach_guess = 0.0;
-        nearest_within(search, leaf, kBorderNeighbors, convolution_radius, reach_guess, found);
+        nearest_within(points, search, leaf, kBorderNeighbors, convolution_radius, reach_guess, found);
         const std::span<const std::uint32_t> rows = search.leaf_rows(leaf);
         for (std::size_t q = 0; q < rows.size(); ++q) {
           const Eigen::Index i = rows[q];

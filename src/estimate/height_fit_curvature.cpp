@@ -4,6 +4,7 @@
 #include "estimate/validate_analysis.h"
 
 #include "common/biweight.h"
+#include "common/coordinate_hash.h"
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
 
@@ -54,18 +55,15 @@ bool solve_quadric(const std::vector<Eigen::Vector3d>& coordinates, const std::v
 
 constexpr int kReweightings = 3;
 
-bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std::size_t used,
-                 const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
+bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, const Eigen::Vector3d& p, const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
                  const Eigen::Vector3d& n, double scale, FitResult& result) {
   // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
   // of order one whatever the units.
   thread_local std::vector<Eigen::Vector3d> coordinates;
   thread_local std::vector<double> weights, residuals;
   coordinates.clear();
-  // `used` of the samples, evenly strided: rows ⌊j · size / used⌋.
-  for (std::size_t j = 0; j < used; ++j) {
-    const std::size_t k = j * samples.size() / used;
-    const Eigen::Vector3d offset = (points.row(samples[k].index).transpose() - p) / scale;
+  for (const Neighbor& sample : samples) {
+    const Eigen::Vector3d offset = (points.row(sample.index).transpose() - p) / scale;
     coordinates.emplace_back(offset.dot(t1), offset.dot(t2), offset.dot(n));
   }
   weights.assign(coordinates.size(), 1.0);
@@ -104,8 +102,11 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, std
   return result.curvatures.allFinite();
 }
 
-// The median number of samples in B(p, r) over up to 1000 evenly spaced points (deterministic).
-int median_ball_count(const KdTree& tree, const Points& points, double radius) {
+}  // namespace
+
+int typical_ball_count(const Points& points, double radius) {
+  if (points.rows() == 0) return 0;
+  const KdTree tree(points);
   const Eigen::Index probes = std::min<Eigen::Index>(1000, points.rows());
   std::vector<int> counts;
   std::vector<Neighbor> found;
@@ -116,8 +117,6 @@ int median_ball_count(const KdTree& tree, const Points& points, double radius) {
   std::nth_element(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2), counts.end());
   return counts[counts.size() / 2];
 }
-
-}  // namespace
 
 HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
                                const Curvature& fallback, const HeightFitOptions& options) {
@@ -140,7 +139,12 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
   // Where B(p, r) holds fewer samples than a typical ball (open borders, sparse parts), the fit
   // takes that many nearest ones: a one-sided ball of half the samples would double the variance
   // of the gradient at p, which sits at the edge of the fitted region there.
-  const int typical_count = options.kernel == Kernel::Knn ? 0 : median_ball_count(tree, points, convolution_radius);
+  const int typical_count = options.kernel == Kernel::Knn ? 0
+                            : options.typical_ball_count ? *options.typical_ball_count
+                                                         : typical_ball_count(points, convolution_radius);
+  // The nearest samples stop at 2r: the fit of p then depends on the samples within 2r only, so
+  // that a part of the cloud with a halo that wide (pipeline/tiles.h) fits p as the whole does.
+  const double farthest_squared = 4.0 * convolution_radius * convolution_radius;
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     thread_local std::vector<Neighbor> samples;
     const auto i = static_cast<Eigen::Index>(k);
@@ -152,17 +156,19 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
     } else {
       tree.within_radius(p, convolution_radius, samples);
       if (static_cast<int>(samples.size()) < typical_count) {
-        tree.nearest(p, typical_count, samples);
+        tree.nearest(p, typical_count, samples);  // sorted by distance
+        while (!samples.empty() && samples.back().squared_distance > farthest_squared) samples.pop_back();
+        if (samples.empty()) return;
         scale = std::sqrt(samples.back().squared_distance);
       }
     }
     if (!(scale > 0.0)) return;
-    const std::size_t used = std::min(samples.size(), static_cast<std::size_t>(options.max_fit_points));
+    detail::keep_hashed_subset(points, static_cast<std::size_t>(options.max_fit_points), samples);
     const Eigen::Vector3d n = analysis.normals.row(i).transpose();
     const Eigen::Vector3d t1 = analysis.middle_directions.row(i).transpose();
     const Eigen::Vector3d t2 = n.cross(t1);
     FitResult fit;
-    if (!fit_quadric(points, samples, used, p, t1, t2, n, scale, fit)) return;
+    if (!fit_quadric(points, samples, p, t1, t2, n, scale, fit)) return;
     const int larger = std::abs(fit.curvatures[0]) >= std::abs(fit.curvatures[1]) ? 0 : 1;
     result.k1[i] = std::abs(fit.curvatures[larger]);
     result.k2[i] = std::abs(fit.curvatures[1 - larger]);

@@ -67,13 +67,16 @@ void warn_if_sparse(const Points& points, double convolution_radius, Kernel kern
   }
 }
 
+}  // namespace
+
 // Most of a cloud on a crease or a border means the radii do not fit it (noise above R/10, r
 // below the spacing, or a cloud of scattered points), not that the surface is all edges.
-void warn_if_mostly_features(const Features& flags, const detail::Report& report, std::vector<std::string>& warnings) {
-  const auto count = static_cast<double>(flags.edge.size());
+void detail::warn_if_mostly_features(Estimates& estimates, const Report& report) {
+  const auto count = static_cast<double>(estimates.edge.size());
   if (count == 0.0) return;
-  const double edge_share = flags.edge.cast<double>().sum() / count;
-  const double boundary_share = flags.boundary.cast<double>().sum() / count;
+  std::vector<std::string>& warnings = estimates.warnings;
+  const double edge_share = estimates.edge.cast<double>().sum() / count;
+  const double boundary_share = estimates.boundary.cast<double>().sum() / count;
   char text[320];
   if (edge_share > 0.5) {
     std::snprintf(text, sizeof text,
@@ -89,6 +92,8 @@ void warn_if_mostly_features(const Features& flags, const detail::Report& report
     report.warn(warnings, text);
   }
 }
+
+namespace {
 
 // V(p) of eq. 2.1, or the δ-VCM with robust_neighbors.
 CovarianceList voronoi_covariance(const EstimateOptions& options, const Points& points, double offset_radius,
@@ -147,22 +152,34 @@ void report_thresholds(const EstimateOptions& options, double threshold, Feature
                corner_threshold, edges_only);
 }
 
+}  // namespace
+
+detail::CloudContext detail::cloud_context(const Points& input_points, const Points& sorted_points,
+                                           const EstimateOptions& options, const Report& report) {
+  CloudContext context;
+  context.radii = exact_radii(input_points, options, report);
+  const double R = context.radii.offset_radius, r = context.radii.convolution_radius;
+  report.say("R = %.6g, r = %.6g, kernel = %s%s", R, r, kernel_name(options.kernel),
+             options.kernel == Kernel::Knn ? (", k = " + std::to_string(options.neighbor_count)).c_str() : "");
+  context.orientation_centre = input_points.colwise().mean().transpose();
+  // From the Morton-sorted cloud, as height_fit_curvature() would take it from the cloud it gets.
+  if (options.kernel != Kernel::Knn) context.typical_ball_count = typical_ball_count(sorted_points, r);
+  warn_if_sparse(sorted_points, r, options.kernel, report, context.warnings);
+  return context;
+}
+
 // The pipeline on `points` in spatial order (points.row(rank[i]) = input row i); the estimates
-// are gathered back into input order.
-Estimates estimate_sorted(const EstimateOptions& options, const Points& input_points, const Points& points,
-                          const std::vector<std::uint32_t>& rank) {
-  const detail::Report report(options);
+// are gathered back into input order. What depends on the whole cloud comes in `context`.
+Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudContext& context, const Points& points,
+                                  const std::vector<std::uint32_t>& rank, const Report& report) {
   Estimates result;
-  const detail::Radii radii = detail::exact_radii(input_points, options, report);
-  const double R = radii.offset_radius, r = radii.convolution_radius;
+  const double R = context.radii.offset_radius, r = context.radii.convolution_radius;
   result.offset_radius = R;
   result.convolution_radius = r;
-  result.offset_radius_origin = radii.offset_origin;
-  result.convolution_radius_origin = radii.convolution_origin;
+  result.offset_radius_origin = context.radii.offset_origin;
+  result.convolution_radius_origin = context.radii.convolution_origin;
+  result.warnings = context.warnings;
   const Kernel kernel = options.kernel;
-  report.say("R = %.6g, r = %.6g, kernel = %s%s", R, r, detail::kernel_name(kernel),
-             kernel == Kernel::Knn ? (", k = " + std::to_string(options.neighbor_count)).c_str() : "");
-  warn_if_sparse(points, r, kernel, report, result.warnings);
 
   const CovarianceList vcm = voronoi_covariance(options, points, R, r, report);
   report.say("voronoi covariance done (%.2f s)", report.seconds());
@@ -171,7 +188,7 @@ Estimates estimate_sorted(const EstimateOptions& options, const Points& input_po
                                              .neighbor_count = options.neighbor_count,
                                              .threads = options.threads,
                                              .progress = report.stage("convolution")});
-  const Analysis analysis = analyze(points, convolved, {.threads = options.threads});
+  const Analysis analysis = analyze(points, convolved, {.threads = options.threads, .orientation_centre = context.orientation_centre});
   report.say("convolution and eigen-analysis done (%.2f s)", report.seconds());
   result.eigenvalues = gather(analysis.eigenvalues, rank);
   result.edge_scores = gather_vector(analysis.edge_scores, rank);
@@ -183,7 +200,9 @@ Estimates estimate_sorted(const EstimateOptions& options, const Points& input_po
     }
     result.raw_vcm = gather(upper, rank);
   }
-  const HeightFitOptions fit_options{.kernel = kernel, .neighbor_count = std::max(options.neighbor_count, 6),
+  const HeightFitOptions fit_options{.kernel = kernel,
+                                     .neighbor_count = std::max(options.neighbor_count, 6),
+                                     .typical_ball_count = context.typical_ball_count,
                                      .threads = options.threads};
   if (options.normals_only) {
     // The fit's normals, as the full run writes them; its curvatures are dropped.
@@ -219,7 +238,6 @@ Estimates estimate_sorted(const EstimateOptions& options, const Points& input_po
   report.say("curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points", report.seconds(),
              static_cast<long long>(flags.edge.sum()), static_cast<long long>(flags.corner.sum()),
              static_cast<long long>(flags.boundary.sum()));
-  warn_if_mostly_features(flags, report, result.warnings);
   // Edge points take the normal of the face they lie on (crease_normals.h).
   result.normals = gather(crease_normals(points, fit.normals, flags.edge, r, {.threads = options.threads}), rank);
   Estimates::Matrix sorted_curvatures(points.rows(), 2), sorted_directions(points.rows(), 6);
@@ -234,6 +252,8 @@ Estimates estimate_sorted(const EstimateOptions& options, const Points& input_po
   result.edge_directions = gather(flags.edge_directions, rank);
   return result;
 }
+
+namespace {
 
 void check_any_dimension_options(const EstimateOptions& options, int dimension) {
   if (options.normals_only)
@@ -300,6 +320,11 @@ void validate(const EstimateOptions& options, int dimension) {
   if (options.threads < 0)
     throw std::invalid_argument("--threads: must be >= 0 (0 = all cores), got " + std::to_string(options.threads));
   if (options.samples) check_range<std::int64_t>("--samples", *options.samples, 1, std::int64_t{1} << 50);
+  if (options.tile_points) {
+    check_range<std::size_t>("--tile-points", *options.tile_points, 1, std::size_t{1} << 40);
+    if (dimension != 3 || options.method != VcmMethod::Exact || options.robust_neighbors)
+      throw std::invalid_argument("--tile-points is available with --method exact in 3D, without --robust");
+  }
   if (options.normals_only) {
     if (options.threshold) throw std::invalid_argument("--normals-only excludes --threshold");
     if (options.edges_only) throw std::invalid_argument("--normals-only excludes --edges-only");
@@ -364,17 +389,27 @@ Estimates estimate(const Points& points, const EstimateOptions& options) {
   // Every loop of the run, the stages' own and the gathers, on at most options.threads workers.
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   return arena.execute([&] {
-    const std::vector<std::uint32_t> order = spatial_order(points);
-    std::vector<std::uint32_t> rank(order.size());
-    Points sorted(points.rows(), 3);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 16384), [&](const tbb::blocked_range<std::size_t>& ranks) {
-      for (std::size_t k = ranks.begin(); k != ranks.end(); ++k) {
-        sorted.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
-        rank[order[k]] = static_cast<std::uint32_t>(k);
-      }
-    });
-    return estimate_sorted(options, points, sorted, rank);
+    if (options.tile_points && static_cast<std::size_t>(points.rows()) > *options.tile_points)
+      return detail::estimate_tiled(points, options);
+    const detail::SpatialCopy sorted = detail::spatial_copy(points);
+    const detail::Report report(options);
+    const detail::CloudContext context = detail::cloud_context(points, sorted.points, options, report);
+    Estimates result = detail::estimate_sorted(options, context, sorted.points, sorted.rank, report);
+    detail::warn_if_mostly_features(result, report);
+    return result;
   });
+}
+
+detail::SpatialCopy detail::spatial_copy(const Points& points) {
+  const std::vector<std::uint32_t> order = spatial_order(points);
+  SpatialCopy copy{Points(points.rows(), 3), std::vector<std::uint32_t>(order.size())};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, order.size(), 16384), [&](const tbb::blocked_range<std::size_t>& ranks) {
+    for (std::size_t k = ranks.begin(); k != ranks.end(); ++k) {
+      copy.points.row(static_cast<Eigen::Index>(k)) = points.row(order[k]);
+      copy.rank[order[k]] = static_cast<std::uint32_t>(k);
+    }
+  });
+  return copy;
 }
 
 }  // namespace vcm

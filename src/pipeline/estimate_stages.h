@@ -6,7 +6,10 @@
 #include "pipeline/report.h"
 #include "vcm/pipeline/estimate.h"
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace vcm::detail {
 
@@ -19,6 +22,37 @@ struct Radii {
 /// Given radii, or r from suggest_radii and R = min(r, the radius of ~50 samples) (2 r with
 /// --robust), each derivation reported. `points` in input order (suggest_radii samples by stride).
 [[nodiscard]] Radii exact_radii(const Points& points, const EstimateOptions& options, const Report& report);
+
+/// What the exact 3D pipeline takes from the whole cloud rather than from the points it runs on,
+/// so that a tile's run (tiles.cpp) gives its own points the whole run's values.
+struct CloudContext {
+  Radii radii;
+  Eigen::Vector3d orientation_centre = Eigen::Vector3d::Zero();  //!< the normals' sign rule (analyze.h)
+  std::optional<int> typical_ball_count;  //!< of the height fit (height_fit_curvature.h); empty with Knn
+  std::vector<std::string> warnings;      //!< sparse balls
+};
+
+/// The radii (reported), the input's centroid, and from the Morton-sorted copy of the same cloud
+/// the typical ball count and the sparse-ball warning.
+[[nodiscard]] CloudContext cloud_context(const Points& input_points, const Points& sorted_points,
+                                         const EstimateOptions& options, const Report& report);
+
+/// A cloud in Morton order: points.row(rank[i]) is input row i.
+struct SpatialCopy {
+  Points points;
+  std::vector<std::uint32_t> rank;
+};
+[[nodiscard]] SpatialCopy spatial_copy(const Points& points);
+
+/// The exact 3D pipeline (or the δ-VCM) on `points` in spatial order, gathered into input order.
+[[nodiscard]] Estimates estimate_sorted(const EstimateOptions& options, const CloudContext& context, const Points& points,
+                                        const std::vector<std::uint32_t>& rank, const Report& report);
+
+/// The warnings when most points are edges or open border (radii that do not fit the cloud).
+void warn_if_mostly_features(Estimates& estimates, const Report& report);
+
+/// estimate() with options.tile_points below the point count (tiles.cpp).
+[[nodiscard]] Estimates estimate_tiled(const Points& points, const EstimateOptions& options);
 
 /// A number as the CLI's messages print it ("%g").
 [[nodiscard]] std::string number_text(double value);

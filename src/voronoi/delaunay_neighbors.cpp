@@ -10,6 +10,7 @@
 // (3) and (4).
 #include "vcm/voronoi/delaunay_neighbors.h"
 
+#include "common/coordinate_hash.h"
 #include "common/parallel.h"
 #include "common/copy_groups.h"
 #include "common/validate.h"
@@ -78,23 +79,9 @@ Sites group_duplicates(const Points& points) {
 }
 
 // A number in [−1, 1) that depends only on the bits of (x, y, z) and on the axis: the direction of
-// a site's perturbation, the same whatever the row order (SplitMix64's finaliser as the mixer).
+// a site's perturbation, the same whatever the row order.
 double coordinate_hash(const Eigen::RowVector3d& point, int axis) {
-  const auto mix = [](std::uint64_t x) {
-    x ^= x >> 30;
-    x *= 0xbf58476d1ce4e5b9ULL;
-    x ^= x >> 27;
-    x *= 0x94d049bb133111ebULL;
-    return x ^ (x >> 31);
-  };
-  std::uint64_t hash = mix(static_cast<std::uint64_t>(axis) + 0x9e3779b97f4a7c15ULL);
-  for (int k = 0; k < 3; ++k) {
-    const double coordinate = point[k] == 0.0 ? 0.0 : point[k];  // -0.0 and 0.0 are one site
-    std::uint64_t bits = 0;
-    std::memcpy(&bits, &coordinate, sizeof bits);
-    hash = mix(hash ^ bits);
-  }
-  return static_cast<double>(hash >> 11) * 0x1.0p-52 - 1.0;
+  return static_cast<double>(detail::coordinate_hash(point, static_cast<std::uint64_t>(axis)) >> 11) * 0x1.0p-52 - 1.0;
 }
 
 // The positions CGAL triangulates (see delaunay_neighbors() in the header): each site minus the

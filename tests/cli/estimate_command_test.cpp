@@ -385,3 +385,30 @@ TEST_F(EstimateCommand, NormalsOnlyWritesTheCoreFieldsOfTheFullRun) {
   EXPECT_NE(monte_carlo.output.find("--normals-only"), std::string::npos) << monte_carlo.output;
   EXPECT_FALSE(fs::exists(other));
 }
+
+// --tile-points: the same estimates as one piece (tests/pipeline/tiles_test.cpp has the cases),
+// the tile count and halo on stderr, and the options a tiled run cannot take refused.
+TEST_F(EstimateCommand, TilePointsGivesTheInCoreEstimatesAndSaysSo) {
+  const std::string input = sphere_xyz(6000);
+  const std::string whole = (folder_ / "whole.csv").string(), tiled = (folder_ / "tiled.csv").string();
+  const RunResult in_core = run_vcm("estimate " + input + " -o " + whole);
+  ASSERT_EQ(in_core.exit_code, 0) << in_core.output;
+  const RunResult in_tiles = run_vcm("estimate " + input + " -o " + tiled + " --tile-points 1000");
+  ASSERT_EQ(in_tiles.exit_code, 0) << in_tiles.output;
+  EXPECT_NE(in_tiles.output.find(" tiles, halo "), std::string::npos) << in_tiles.output;
+  EXPECT_EQ(in_core.output.find(" tiles, halo "), std::string::npos) << in_core.output;
+  const vcm::PointCloud a = vcm::read_point_cloud(whole), b = vcm::read_point_cloud(tiled);
+  ASSERT_EQ(a.extra_names, b.extra_names);
+  ASSERT_EQ(a.extra_values.rows(), b.extra_values.rows());
+  EXPECT_EQ(a.positions, b.positions);  // input order
+  for (Eigen::Index column = 0; column < a.extra_values.cols(); ++column) {
+    // A sphere's d1, d2 are undetermined (k1 = k2) and it has no crease for e3: not compared.
+    const std::string& name = a.extra_names[static_cast<std::size_t>(column)];
+    if (name.starts_with("d1") || name.starts_with("d2") || name == "ex" || name == "ey" || name == "ez") continue;
+    const double scale = std::max(a.extra_values.col(column).cwiseAbs().maxCoeff(), 1e-300);
+    EXPECT_LE((a.extra_values.col(column) - b.extra_values.col(column)).cwiseAbs().maxCoeff(), 1e-9 * scale) << name;
+  }
+  const RunResult refused = run_vcm("estimate " + input + " -o " + tiled + " --tile-points 1000 --robust 10");
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_NE(refused.output.find("--tile-points is available with --method exact in 3D"), std::string::npos) << refused.output;
+}

@@ -12,16 +12,21 @@
 #include "vcm/estimate/curvature.h"
 #include "vcm/types.h"
 
+#include <optional>
+
 namespace vcm {
 
 /// Options of height_fit_curvature(); the defaults live here and nowhere else.
 struct HeightFitOptions {
   Kernel kernel = Kernel::Ball;  //!< Ball and Hat fit over B(p, r); Knn over the k nearest samples
   int neighbor_count = 50;       //!< k, for Kernel::Knn only
-  /// At most this many samples enter one fit: beyond it, an evenly strided subset of B(p, r)
-  /// (in the k-d tree's order, so a function of the cloud's order: the pipeline sorts the cloud
-/// first), which keeps the radius, and so the bias, and bounds the cost on dense clouds.
+  /// At most this many samples enter one fit: beyond it, a uniform random subset of B(p, r)
+  /// chosen by a hash of the samples' coordinates (the same subset whatever the cloud's order or
+  /// tiling), which keeps the radius, and so the bias, and bounds the cost on dense clouds.
   int max_fit_points = 512;
+  /// The typical number of samples in B(p, r) (see height_fit_curvature()); empty:
+  /// typical_ball_count(points, r). A tile (pipeline/tiles.h) passes the whole cloud's.
+  std::optional<int> typical_ball_count{};
   int threads = 0;  //!< 0 = all cores; results do not depend on it
 };
 
@@ -42,9 +47,9 @@ struct HeightFit {
 /// its first fundamental form I + ∇h∇hᵀ at (0, 0), the principal directions their eigenvectors
 /// lifted onto the graph. Magnitudes k1 ≥ k2 ≥ 0 are reported, as the VCM estimator does; d1 is
 /// projected on the plane of n, d2 = n × d1.
-/// Where B(p, r) holds fewer samples than the median ball (over up to 1000 evenly spaced points),
-/// the fit takes that many nearest samples instead, as at an open border, where a one-sided ball
-/// would double the gradient's variance. Fewer than 6 samples or a singular fit (collinear samples) give the eigenvalue-ratio value of
+/// Where B(p, r) holds fewer samples than the typical ball, the fit takes that many nearest
+/// samples instead, those within 2r, as at an open border, where a one-sided ball would double
+/// the gradient's variance. Fewer than 6 samples or a singular fit (collinear samples) give the eigenvalue-ratio value of
 /// `fallback` for that point (the caller passes curvature()'s result, or zeros).
 ///
 /// @param[in] points              #P by 3
@@ -54,6 +59,10 @@ struct HeightFit {
 /// @param[in] options             kernel, subsampling, threads
 /// @throws std::invalid_argument naming the parameter if sizes differ, r <= 0 (Ball, Hat),
 ///         k < 6 (Knn) or max_fit_points < 6
+/// The median number of samples in B(p, radius) over up to 1000 rows evenly spaced in `points`
+/// (deterministic; a function of the cloud's order).
+[[nodiscard]] int typical_ball_count(const Points& points, double radius);
+
 [[nodiscard]] HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
                                              const Curvature& fallback, const HeightFitOptions& options = {});
 

@@ -74,6 +74,10 @@ struct EstimateOptions {
   std::optional<std::int64_t> samples;
   std::uint64_t seed = 1;  //!< --seed of the Monte-Carlo methods (same output for any thread count)
   int threads = 0;         //!< -j: worker threads, 0 = all cores; results do not depend on it
+  /// --tile-points N: below the point count, the cloud is processed in tiles of at most N own
+  /// points, each with the halo its estimates need (pipeline/tiles.h, docs/method.md "Tiles"):
+  /// the same estimates (up to summation order) in less memory. Exact method in 3D, no --robust.
+  std::optional<std::size_t> tile_points;
   StageProgress progress;  //!< null: silent
   LogCallback log;         //!< null: silent
 };
