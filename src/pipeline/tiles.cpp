@@ -107,8 +107,10 @@ void copy_owned_rows(const Estimates& from, const std::vector<std::uint32_t>& ow
   copy_matrix(from.raw_vcm, to.raw_vcm);
 }
 
+// The tiles listed in `selected` (all when null), one after another.
 Estimates run_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
-                    const detail::CloudContext& context, double halo, const detail::Report& report) {
+                    const detail::CloudContext& context, double halo, const detail::Report& report,
+                    const std::vector<std::size_t>* selected = nullptr) {
   EstimateOptions tile_options = options;
   tile_options.tile_points.reset();
   tile_options.log = nullptr;
@@ -121,15 +123,17 @@ Estimates run_tiles(const Points& points, const std::vector<Tile>& tiles, const 
   result.offset_radius_origin = context.radii.offset_origin;
   result.convolution_radius_origin = context.radii.convolution_origin;
   result.warnings = context.warnings;
-  for (std::size_t t = 0; t < tiles.size(); ++t) {
-    if (!tiles[t].owned.empty()) {
-      const detail::SpatialCopy sorted = detail::spatial_copy(tile_points(points, tiles[t], halo));
+  const std::size_t count = selected != nullptr ? selected->size() : tiles.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const Tile& tile = tiles[selected != nullptr ? (*selected)[k] : k];
+    if (!tile.owned.empty()) {
+      const detail::SpatialCopy sorted = detail::spatial_copy(tile_points(points, tile, halo));
       const Estimates part = detail::estimate_sorted(tile_options, context, sorted.points, sorted.rank, silent);
-      copy_owned_rows(part, tiles[t].owned, points.rows(), result);
+      copy_owned_rows(part, tile.owned, points.rows(), result);
     }
-    if (progress) progress(t + 1, tiles.size());
+    if (progress) progress(k + 1, count);
   }
-  detail::warn_if_mostly_features(result, report);
+  if (selected == nullptr) detail::warn_if_mostly_features(result, report);  // a share of the whole cloud
   return result;
 }
 
@@ -187,19 +191,54 @@ std::vector<Tile> split_into_tiles(const Points& points, std::size_t max_tile_po
   return tiles;
 }
 
-Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options) {
+namespace {
+
+// estimate_tiles() for all tiles or the selected ones: checks, then the whole cloud's context.
+Estimates checked_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
+                        const std::vector<std::size_t>* selected) {
   EstimateOptions checked = options;
   checked.tile_points = 1;  // the options a tiled run accepts
   validate(checked, 3);
   detail::check_points(points);
   check_partition(tiles, points.rows());
+  if (selected != nullptr)
+    for (const std::size_t index : *selected)
+      if (index >= tiles.size())
+        throw std::invalid_argument("tiles: selected tile " + std::to_string(index) + " of " + std::to_string(tiles.size()));
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   return arena.execute([&] {
     const detail::Report report(options);
     const detail::CloudContext context =
         detail::cloud_context(points, detail::spatial_copy(points).points, options, report);
     double reach = 0.0;
-    return run_tiles(points, tiles, options, context, tile_halo(points, options, context, reach), report);
+    return run_tiles(points, tiles, options, context, tile_halo(points, options, context, reach), report, selected);
+  });
+}
+
+}  // namespace
+
+Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options) {
+  return checked_tiles(points, tiles, options, nullptr);
+}
+
+Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
+                         const std::vector<std::size_t>& selected) {
+  return checked_tiles(points, tiles, options, &selected);
+}
+
+std::vector<Tile> plan_tiles(const Points& points, const EstimateOptions& options) {
+  if (!options.tile_points) throw std::invalid_argument("--tile-points: plan_tiles needs a tile size");
+  validate(options, 3);
+  detail::check_points(points);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  return arena.execute([&] {
+    EstimateOptions silent_options = options;
+    silent_options.log = nullptr;
+    silent_options.progress = nullptr;
+    const detail::Report silent(silent_options);
+    const detail::CloudContext context = detail::cloud_context(points, detail::spatial_copy(points).points, options, silent);
+    double reach = 0.0;
+    return split_into_tiles(points, *options.tile_points, tile_halo(points, options, context, reach));
   });
 }
 

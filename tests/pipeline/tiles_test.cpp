@@ -254,6 +254,29 @@ TEST(Tiles, AHaloOneRThinnerChangesEstimates) {
   expect_same(full, vcm::estimate_tiles(points, vcm::split_into_tiles(points, 1000, vcm::halo_width({}, R, r))), "cube, derived halo");
 }
 
+TEST(Tiles, ProcessesSharingTheTilesGiveTheWholeRunTogether) {
+  // As MPI ranks do: the planned tiles dealt out, each share run alone, the rows put together.
+  const Points points = noisy_cube(4000, 31);
+  const EstimateOptions options{.tile_points = 700};
+  const std::vector<vcm::Tile> tiles = vcm::plan_tiles(points, options);
+  ASSERT_GE(tiles.size(), 6u);
+  const Estimates whole = vcm::estimate_tiles(points, tiles, options);
+  std::vector<std::size_t> even, odd;
+  for (std::size_t t = 0; t < tiles.size(); ++t) (t % 2 == 0 ? even : odd).push_back(t);
+  const Estimates first = vcm::estimate_tiles(points, tiles, options, even);
+  const Estimates second = vcm::estimate_tiles(points, tiles, options, odd);
+  for (std::size_t t = 0; t < tiles.size(); ++t)
+    for (const std::uint32_t row : tiles[t].owned) {
+      const Estimates& share = t % 2 == 0 ? first : second;
+      ASSERT_EQ(share.normals.row(row), whole.normals.row(row));
+      ASSERT_EQ(share.principal_curvatures.row(row), whole.principal_curvatures.row(row));
+      ASSERT_EQ(share.edge[row], whole.edge[row]);
+    }
+  expect_same(vcm::estimate(points), whole, "planned tiles");
+  EXPECT_THROW((void)vcm::estimate_tiles(points, tiles, options, {tiles.size()}), std::invalid_argument);
+  EXPECT_THROW((void)vcm::plan_tiles(points, {}), std::invalid_argument);
+}
+
 TEST(Tiles, OptionsOutsideTheExactPipelineAreRefused) {
   const Points points = noisy_cube(500, 29);
   for (const EstimateOptions& options : {EstimateOptions{.robust_neighbors = 10, .tile_points = 100},

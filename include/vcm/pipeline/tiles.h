@@ -54,4 +54,20 @@ struct Tile {
 [[nodiscard]] Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles,
                                        const EstimateOptions& options = {});
 
+/// The tiles estimate() makes with options.tile_points (required): the radii derived from the
+/// whole cloud as estimate() derives them, halo_width() for them, split_into_tiles().
+///
+/// @throws std::invalid_argument as estimate() does, or if options.tile_points is empty
+[[nodiscard]] std::vector<Tile> plan_tiles(const Points& points, const EstimateOptions& options);
+
+/// estimate_tiles() for the tiles whose indices are in `selected` only, as one of several
+/// processes that share the tiles (MPI): the rows those tiles own hold their estimates, the other
+/// rows zeros (every array empty if no selected tile owns a point; no warning on the share of
+/// edge points, which is the whole cloud's). The union over the processes of their owned rows is estimate_tiles(points, tiles,
+/// options), bit for bit.
+///
+/// @throws std::invalid_argument as estimate_tiles() does, or for an index not below tiles.size()
+[[nodiscard]] Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
+                                       const std::vector<std::size_t>& selected);
+
 }  // namespace vcm
