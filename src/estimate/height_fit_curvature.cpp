@@ -8,10 +8,12 @@
 #include "common/parallel.h"
 #include "vcm/spatial/kd_tree.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -31,25 +33,63 @@ struct FitResult {
   Eigen::Vector3d directions[2];
 };
 
+// What one sample adds to the normal equations of the basis b = (1, u, v, u², uv, v²), computed
+// once for the 1 + kReweightings solves: the 15 distinct monomials of degree ≤ 4 of b bᵀ, then the
+// 6 of h b. Summing 21 numbers a sample, written out, is what makes the fit cheap (a rank update
+// of a 6 × 6 matrix per sample and solve was most of its time).
+using SampleMoments = std::array<double, 21>;
+
+SampleMoments sample_moments(double u, double v, double h) {
+  const double uu = u * u, uv = u * v, vv = v * v;
+  return {1.0, u,  v,  uu, uv, vv,                                 // row 0 of b bᵀ
+          uu * u, uu * v, u * vv, vv * v,                          // u³ u²v uv² v³
+          uu * uu, uu * uv, uu * vv, uv * vv, vv * vv,             // u⁴ u³v u²v² uv³ v⁴
+          h, h * u, h * v, h * uu, h * uv, h * vv};
+}
+
+// The normal matrix from the summed moments S (indices as in sample_moments).
+Matrix6d normal_matrix(const SampleMoments& S) {
+  Matrix6d m;
+  m << S[0], S[1], S[2], S[3], S[4], S[5],    //
+      S[1], S[3], S[4], S[6], S[7], S[8],     //
+      S[2], S[4], S[5], S[7], S[8], S[9],     //
+      S[3], S[6], S[7], S[10], S[11], S[12],  //
+      S[4], S[7], S[8], S[11], S[12], S[13],  //
+      S[5], S[8], S[9], S[12], S[13], S[14];
+  return m;
+}
+
+// Whether λ_min > 1e-10 λ_max (collinear or coplanar-in-(u, v) samples leave the quadric
+// undetermined), decided as the eigenvalues decide it but mostly without them: with A = Pᵀ L D Lᵀ P
+// and D > 0, A ⪰ min(D) Pᵀ L Lᵀ P, so λ_min ≥ min(D) / ‖L⁻¹‖_F², and λ_max ≤ trace A. Where that
+// bound clears twice the threshold (rounding of the eigenvalues is ~1e-16 λ_max) the test passes;
+// otherwise the eigenvalues decide.
+bool well_conditioned(const Matrix6d& full, const Eigen::LDLT<Matrix6d>& factors) {
+  const double smallest_pivot = factors.vectorD().minCoeff();
+  const double trace = full.trace();
+  if (smallest_pivot > 0.0) {
+    const Matrix6d inverse_l = factors.matrixL().solve(Matrix6d::Identity());
+    if (smallest_pivot / inverse_l.squaredNorm() > 2e-10 * trace) return true;
+  }
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> spectrum(full, Eigen::EigenvaluesOnly);
+  return spectrum.eigenvalues()[0] > 1e-10 * spectrum.eigenvalues()[5];
+}
+
 // Weighted least squares of h over the basis (1, u, v, u², uv, v²); false if undetermined.
-bool solve_quadric(const std::vector<Eigen::Vector3d>& coordinates, const std::vector<double>& weights, Vector6d& c) {
-  Matrix6d normal_matrix = Matrix6d::Zero();
-  Vector6d right = Vector6d::Zero();
+bool solve_quadric(const std::vector<SampleMoments>& moments, const std::vector<double>& weights, Vector6d& c) {
+  SampleMoments sums{};
   int used = 0;
-  for (std::size_t k = 0; k < coordinates.size(); ++k) {
-    if (weights[k] <= 0.0) continue;
-    const double u = coordinates[k][0], v = coordinates[k][1], h = coordinates[k][2];
-    const Vector6d basis(1.0, u, v, u * u, u * v, v * v);
-    normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(basis, weights[k]);
-    right += weights[k] * h * basis;
+  for (std::size_t k = 0; k < moments.size(); ++k) {
+    const double w = weights[k];
+    if (w <= 0.0) continue;
+    for (std::size_t j = 0; j < sums.size(); ++j) sums[j] += w * moments[k][j];
     ++used;
   }
   if (used < 6) return false;
-  const Matrix6d full = normal_matrix.selfadjointView<Eigen::Lower>();
-  // Collinear or coplanar-in-(u, v) samples leave the quadric undetermined.
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> spectrum(full, Eigen::EigenvaluesOnly);
-  if (!(spectrum.eigenvalues()[0] > 1e-10 * spectrum.eigenvalues()[5])) return false;
-  c = full.ldlt().solve(right);
+  const Matrix6d full = normal_matrix(sums);
+  const Eigen::LDLT<Matrix6d> factors(full);
+  if (!well_conditioned(full, factors)) return false;
+  c = factors.solve(Vector6d(sums[15], sums[16], sums[17], sums[18], sums[19], sums[20]));
   return c.allFinite();
 }
 
@@ -60,15 +100,18 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, con
   // Coordinates divided by `scale` (≈ the fit radius) so that the normal equations' entries are
   // of order one whatever the units.
   thread_local std::vector<Eigen::Vector3d> coordinates;
+  thread_local std::vector<SampleMoments> moments;
   thread_local std::vector<double> weights, residuals;
   coordinates.clear();
+  moments.clear();
   for (const Neighbor& sample : samples) {
     const Eigen::Vector3d offset = (points.row(sample.index).transpose() - p) / scale;
     coordinates.emplace_back(offset.dot(t1), offset.dot(t2), offset.dot(n));
+    moments.push_back(sample_moments(coordinates.back()[0], coordinates.back()[1], coordinates.back()[2]));
   }
   weights.assign(coordinates.size(), 1.0);
   Vector6d c;
-  if (!solve_quadric(coordinates, weights, c)) return false;
+  if (!solve_quadric(moments, weights, c)) return false;
   // Iteratively reweighted: samples far from the fitted graph (outliers, the far face of a crease
   // that p does not lie on) lose their weight, Gaussian noise keeps 95% efficiency.
   residuals.resize(coordinates.size());
@@ -79,7 +122,7 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, con
     }
     if (!detail::biweights(residuals, 1e-12, weights)) break;  // an exact fit: nothing to reweight
     Vector6d next;
-    if (!solve_quadric(coordinates, weights, next)) break;  // keep the previous fit
+    if (!solve_quadric(moments, weights, next)) break;  // keep the previous fit
     c = next;
   }
   // h = c0 + c1 u + c2 v + c3 u² + c4 uv + c5 v² in scaled units: the gradient is dimensionless,

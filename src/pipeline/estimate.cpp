@@ -219,7 +219,9 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
   report_thresholds(options, threshold, measure, report);
   const Curvature ratio_curvatures =
       curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
+  const double ratio_done = report.seconds();
   HeightFit fit = height_fit_curvature(points, analysis, r, ratio_curvatures, fit_options);
+  const double fit_done = report.seconds();
   // docs/method.md, "Principal curvatures": the fit where R <= r (the default regime); eq. 6.10
   // in the paper's regime R > r, whose directions stay right where noise mixes close sheets of
   // the surface (Fig. 11) and a fit of heights does not.
@@ -235,9 +237,10 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
                                    .measure = measure,
                                    .min_angle = angle_for_threshold(threshold),
                                    .threads = options.threads});
-  report.say("curvatures and features done (%.2f s): %lld edge, %lld corner, %lld boundary points", report.seconds(),
-             static_cast<long long>(flags.edge.sum()), static_cast<long long>(flags.corner.sum()),
-             static_cast<long long>(flags.boundary.sum()));
+  report.say("curvatures and features done (%.2f s; eq. 6.10 to %.2f s, the fit to %.2f s): %lld edge, %lld corner, "
+             "%lld boundary points",
+             report.seconds(), ratio_done, fit_done, static_cast<long long>(flags.edge.sum()),
+             static_cast<long long>(flags.corner.sum()), static_cast<long long>(flags.boundary.sum()));
   // Edge points take the normal of the face they lie on (crease_normals.h).
   result.normals = gather(crease_normals(points, fit.normals, flags.edge, r, {.threads = options.threads}), rank);
   Estimates::Matrix sorted_curvatures(points.rows(), 2), sorted_directions(points.rows(), 6);
