@@ -66,6 +66,7 @@ struct PythonOptions {
   int threads = 0;
   py::handle progress;
   bool verbose = false;
+  std::optional<std::size_t> tile_points;
 
   [[nodiscard]] vcm::EstimateOptions library_options() const {
     vcm::EstimateOptions options;
@@ -84,6 +85,7 @@ struct PythonOptions {
     options.samples = samples;
     options.seed = seed;
     options.threads = threads;
+    options.tile_points = tile_points;
     const py::handle callback = progress.is_none() ? py::handle() : progress;
     options.progress = [callback](std::string_view stage, std::size_t done, std::size_t total) {
       const py::gil_scoped_acquire gil;
@@ -263,6 +265,7 @@ Parameters (named as the CLI's options; None = derived from the data, as the CLI
   threads             worker threads, 0 = all cores (results do not depend on it)
   progress            callable(stage: str, done: int, total: int), called from this thread
   verbose             print the run's report (radii and why, stage times) on sys.stderr
+  tile_points         N: in tiles of at most N points with exact halos (--tile-points), same results
 
 Returns a dict: the CLI's output columns as 1-D arrays, in the CLI's order ("x", "y", "z", "nx",
 ..., "edge", ..., "boundary"; integer columns as int32), equal bit for bit to what `vcm estimate`
@@ -291,15 +294,17 @@ PYBIND11_MODULE(vcm, module) {
       [](const py::object& points, std::optional<double> offset_radius, std::optional<double> convolution_radius,
          std::string kernel, int k, std::optional<int> robust, std::string curvature, double min_angle,
          std::optional<double> threshold, bool edges_only, bool normals_only, bool raw_vcm, std::string method,
-         std::optional<std::int64_t> samples, std::uint64_t seed, int threads, const py::object& progress, bool verbose) {
+         std::optional<std::int64_t> samples, std::uint64_t seed, int threads, const py::object& progress, bool verbose,
+         std::optional<std::size_t> tile_points) {
         return estimate(points, {offset_radius, convolution_radius, kernel, k, robust, curvature, min_angle, threshold,
-                                 edges_only, normals_only, raw_vcm, method, samples, seed, threads, progress, verbose});
+                                 edges_only, normals_only, raw_vcm, method, samples, seed, threads, progress, verbose,
+                                 tile_points});
       },
       kEstimateDoc, "points"_a, "offset_radius"_a = py::none(), "convolution_radius"_a = py::none(), py::kw_only(),
       "kernel"_a = "ball", "k"_a = 50, "robust"_a = py::none(), "curvature"_a = "auto", "min_angle"_a = 30.0,
       "threshold"_a = py::none(), "edges_only"_a = false, "normals_only"_a = false, "raw_vcm"_a = false,
       "method"_a = "exact", "samples"_a = py::none(), "seed"_a = 1, "threads"_a = 0, "progress"_a = py::none(),
-      "verbose"_a = false);
+      "verbose"_a = false, "tile_points"_a = py::none());
 
   module.def(
       "segment",

@@ -61,8 +61,9 @@ def module_bytes(tmp_path, points, result, suffix=".ply"):
         (("--kernel", "knn", "-k", 30, "--edges-only", "-T", 0.05), dict(kernel="knn", k=30, edges_only=True, threshold=0.05)),
         (("--normals-only",), dict(normals_only=True)),
         (("--robust", 20, "-r", 0.06), dict(robust=20, convolution_radius=0.06)),
+        (("--tile-points", 4000), dict(tile_points=4000)),
     ],
-    ids=["defaults", "large-R-raw", "hat-vcm", "knn-edges-only", "normals-only", "robust"],
+    ids=["defaults", "large-R-raw", "hat-vcm", "knn-edges-only", "normals-only", "robust", "tiles"],
 )
 def test_estimate_equals_the_cli_bit_for_bit(tmp_path, fandisk, cli_options, keywords):
     result = vcm.estimate(fandisk, **keywords)
