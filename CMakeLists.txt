@@ -79,6 +79,20 @@ target_link_libraries(vcm_cli PRIVATE vcm CLI11::CLI11 TBB::tbb)
 target_compile_options(vcm_cli PRIVATE -Wall -Wextra)
 vcm_install_rpath(vcm_cli ${CMAKE_INSTALL_BINDIR})
 
+# MPI (Debian: libopenmpi-dev, openmpi-bin), for `mpirun -np K vcm estimate` (docs/scale.md):
+# the program only, never the library or the Python module. On by default when found; a build
+# without it is the same program in one process (`vcm --version` says "MPI: no"). A process that
+# mpirun did not start never calls MPI (apps/vcm/mpi_session.h). Its C interface only: the
+# MPI-2 C++ bindings (libmpi_cxx) are deprecated and unused.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(VCM_WITH_MPI "Link the vcm program with MPI, for mpirun -np K vcm estimate" ${MPI_CXX_FOUND})
+if(VCM_WITH_MPI)
+  find_package(MPI COMPONENTS CXX REQUIRED)
+  target_link_libraries(vcm_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vcm_cli PRIVATE VCM_WITH_MPI=1)
+endif()
+
 if(VCM_BUILD_EXAMPLES)
   file(GLOB VCM_EXAMPLES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cpp)
   foreach(example ${VCM_EXAMPLES})

@@ -25,3 +25,17 @@ if(TARGET vcm_python)
                        ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:vcm_python>;VCM_CLI=$<TARGET_FILE:vcm_cli>"
                        TIMEOUT 900)
 endif()
+
+# `mpirun -np 2` and `-np 3 vcm estimate` against one process (tests/cli/mpi_estimate_test.sh),
+# where the program has MPI (CMakeLists.txt, VCM_WITH_MPI) and FindMPI found a launcher. Under
+# AddressSanitizer without leak checks: Open MPI keeps allocations past MPI_Finalize, which
+# LeakSanitizer reports (a process that mpirun did not start never initialises MPI).
+if(VCM_WITH_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi_estimate
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_estimate_test.sh $<TARGET_FILE:vcm_cli> ${MPIEXEC_EXECUTABLE}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_estimate_test)
+  set_tests_properties(mpi_estimate PROPERTIES TIMEOUT 120)
+  if(VCM_SANITIZE)
+    set_tests_properties(mpi_estimate PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=0:strict_string_checks=1")
+  endif()
+endif()

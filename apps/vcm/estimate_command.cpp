@@ -1,9 +1,11 @@
 // apps/vcm/estimate_command.cpp — the main job: read a cloud, vcm::estimate() it
 // (include/vcm/pipeline/estimate.h), write one output row per input point (field names in
-// docs/conventions.md).
+// docs/conventions.md). Under `mpirun -np K` (K > 1) the tiles are shared among the processes
+// instead (mpi_estimate.h), with the same output.
 #include "estimate_command.h"
 
 #include "estimate_options.h"
+#include "mpi_estimate.h"
 #include "output_paths.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
@@ -23,8 +25,9 @@ struct EstimateCommand {
   EstimateSettings settings;
 };
 
-int run_estimate(const EstimateCommand& command) {
+int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   const EstimateSettings& settings = command.settings;
+  if (session.size() > 1) return estimate_across_processes(session, command.input, command.output, settings);
   const EstimateOptions options = library_options(settings);
   // Fail before the computation, not after it: options that do not apply (usage, as CLI11's own
   // checks), then an output that is not .ply/.csv/.pcd in a writable folder.
@@ -53,7 +56,7 @@ int run_estimate(const EstimateCommand& command) {
 
 }  // namespace
 
-std::function<int()> add_estimate_command(CLI::App& app) {
+std::function<int(const MpiSession&)> add_estimate_command(CLI::App& app) {
   auto command = std::make_shared<EstimateCommand>();
   CLI::App* estimate = app.add_subcommand("estimate", "Normals, curvatures, sharp edges and corners of every point (paper §2–§7)");
   add_input_output_options(*estimate, command->input, command->output);
@@ -67,7 +70,7 @@ std::function<int()> add_estimate_command(CLI::App& app) {
     normals_only->excludes(estimate->get_option(feature_option));
   add_any_dimension_options(*estimate, command->settings);
   add_tile_options(*estimate, command->settings);
-  return [command] { return run_estimate(*command); };
+  return [command](const MpiSession& session) { return run_estimate(*command, session); };
 }
 
 }  // namespace vcm::cli

@@ -29,10 +29,10 @@ const char* simd_name(detail::SimdWidth width) {
 
 std::string version() { return VCM_VERSION; }
 
-std::string build_description() {
+std::string build_description(std::string_view mpi) {
   std::string text = "vcm " + version() + "\n";
   text += "  SIMD kernels: " + std::string(simd_name(detail::widest_simd())) + " on this CPU\n";
-  text += "  MPI: not compiled in\n";
+  text += "  MPI: " + std::string(mpi) + "\n";
   text += "  Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
           std::to_string(EIGEN_MINOR_VERSION) + ", CGAL " + CGAL_VERSION_STR + ", oneTBB " + TBB_VERSION_STRING + "\n";
   text += "  licence: GPL-3.0-or-later (CGAL's Triangulation_3 is GPL); no warranty";
