@@ -5,6 +5,7 @@
 // count of 1.4; the refusal of LAZ; hostile headers, each answered by an InputError that names
 // the file; the writer's LAS 1.4 / format 6 / Extra Bytes output parsed field by field here; and
 // `vcm estimate` on .las input and output.
+#include "support/file_test.h"
 #include "support/run_cli.h"
 #include "support/shapes.h"
 #include "vcm/errors.h"
@@ -143,28 +144,10 @@ std::vector<std::array<std::int32_t, 3>> some_records(std::size_t count, unsigne
   return records;
 }
 
-/// Each test gets its own empty folder under the system's temporary directory.
-class Las : public ::testing::Test {
+/// Each test gets its own empty folder (support/file_test.h).
+class Las : public vcm::testing::FileTest {
  protected:
-  void SetUp() override {
-    const std::string test_name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    directory_ = fs::temp_directory_path() /
-                 ("vcm-las-test-" + test_name + "-" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(directory_, ignored);
-  }
-
-  std::string path_of(const std::string& name) const { return (directory_ / name).string(); }
-
-  std::string write_file(const std::string& name, const std::string& contents) const {
-    const std::string path = path_of(name);
-    std::ofstream(path, std::ios::binary) << contents;
-    return path;
-  }
+  Las() : FileTest("las") {}
 
   /// The decoded points of las as an .xyz file, 17 significant digits: the reference.
   std::string write_xyz(const std::string& name, const TestLas& las) const {
@@ -180,28 +163,11 @@ class Las : public ::testing::Test {
     return write_file(name, text);
   }
 
-  /// The InputError message of reading name, or a failure when there is none.
-  std::string error_of(const std::string& name) const {
-    try {
-      (void)vcm::read_point_cloud(path_of(name));
-    } catch (const vcm::InputError& error) {
-      return error.what();
-    }
-    ADD_FAILURE() << "no InputError for " << name;
-    return {};
-  }
-
   /// Writes contents to bad.las, reads it, and expects one InputError line holding the path
   /// followed by what_follows.
   void expect_error(const std::string& contents, const std::string& what_follows) const {
-    write_file("bad.las", contents);
-    const std::string message = error_of("bad.las");
-    EXPECT_NE(message.find(path_of("bad.las") + what_follows), std::string::npos)
-        << "expected: " << what_follows << "\n     got: " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    expect_error_in("bad.las", contents, what_follows);
   }
-
-  fs::path directory_;
 };
 
 void expect_same_points(const vcm::PointCloud& las, const vcm::PointCloud& xyz) {

@@ -4,6 +4,7 @@
 // o3d.io.write_point_cloud) against the same points in .xyz, NaN points of organized clouds, and
 // hostile headers and bodies, each answered by an InputError that names the file.
 #include "io/lzf.h"
+#include "support/file_test.h"
 #include "support/run_cli.h"
 #include "vcm/errors.h"
 #include "vcm/io/read_point_cloud.h"
@@ -34,51 +35,15 @@ namespace fs = std::filesystem;
 
 const fs::path fixtures = fs::path(VCM_SOURCE_DIR) / "tests" / "io" / "data";
 
-/// Each test gets its own empty folder under the system's temporary directory.
-class Pcd : public ::testing::Test {
+/// Each test gets its own empty folder (support/file_test.h).
+class Pcd : public vcm::testing::FileTest {
  protected:
-  void SetUp() override {
-    const std::string test_name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    directory_ = fs::temp_directory_path() /
-                 ("vcm-pcd-test-" + test_name + "-" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(directory_, ignored);
-  }
-
-  std::string path_of(const std::string& name) const { return (directory_ / name).string(); }
-
-  std::string write_file(const std::string& name, const std::string& contents) const {
-    const std::string path = path_of(name);
-    std::ofstream(path, std::ios::binary) << contents;
-    return path;
-  }
-
-  /// The InputError message of reading name, or a failure when there is none.
-  std::string error_of(const std::string& name) const {
-    try {
-      (void)vcm::read_point_cloud(path_of(name));
-    } catch (const vcm::InputError& error) {
-      return error.what();
-    }
-    ADD_FAILURE() << "no InputError for " << name;
-    return {};
-  }
-
+  Pcd() : FileTest("pcd") {}
   /// Writes contents to bad.pcd, reads it, and expects one InputError line holding the path
   /// followed by what_follows (":4: unknown TYPE 'D' ...").
   void expect_error(const std::string& contents, const std::string& what_follows) const {
-    write_file("bad.pcd", contents);
-    const std::string message = error_of("bad.pcd");
-    EXPECT_NE(message.find(path_of("bad.pcd") + what_follows), std::string::npos)
-        << "expected: " << what_follows << "\n     got: " << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    expect_error_in("bad.pcd", contents, what_follows);
   }
-
-  fs::path directory_;
 };
 
 std::string read_text(const std::string& path) {

@@ -2,6 +2,7 @@
 // message naming the file (and the line where one applies).
 #include "vcm/io/read_point_cloud.h"
 
+#include "support/file_test.h"
 #include "vcm/errors.h"
 
 #include <gtest/gtest.h>
@@ -25,49 +26,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Each test gets its own empty folder under the system's temporary directory.
-class ReadPointCloud : public ::testing::Test {
+/// Each test gets its own empty folder (support/file_test.h).
+class ReadPointCloud : public vcm::testing::FileTest {
  protected:
-  void SetUp() override {
-    const std::string test_name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    directory_ = fs::temp_directory_path() /
-                 ("vcm-read-test-" + test_name + "-" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(directory_, ignored);
-  }
-
-  std::string write_file(const std::string& name, const std::string& contents) const {
-    const std::string path = (directory_ / name).string();
-    std::ofstream(path, std::ios::binary) << contents;
-    return path;
-  }
-
-  /// The InputError message of reading name, or a failure when there is none.
-  std::string error_of(const std::string& name) const {
-    try {
-      (void)vcm::read_point_cloud((directory_ / name).string());
-    } catch (const vcm::InputError& error) {
-      return error.what();
-    }
-    ADD_FAILURE() << "no InputError for " << name;
-    return {};
-  }
-
+  ReadPointCloud() : FileTest("read") {}
   /// Writes contents to name, reads it back, and expects one InputError line that holds the
   /// file's name followed by what_follows (":17: expected 3 or 6 numbers, got 2").
-  void expect_error(const std::string& name, const std::string& contents,
-                    const std::string& what_follows) const {
-    write_file(name, contents);
-    const std::string message = error_of(name);
-    EXPECT_NE(message.find(name + what_follows), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  void expect_error(const std::string& name, const std::string& contents, const std::string& what_follows) const {
+    expect_error_in(name, contents, what_follows);
   }
-
-  fs::path directory_;
 };
 
 std::string exact(double value) {

@@ -2,6 +2,7 @@
 // output format, and no partial or temporary file left behind on failure or success.
 #include "vcm/io/write_point_cloud.h"
 
+#include "support/file_test.h"
 #include "vcm/errors.h"
 #include "vcm/io/read_point_cloud.h"
 
@@ -27,23 +28,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Each test gets its own empty folder under the system's temporary directory.
-class WritePointCloud : public ::testing::Test {
+/// Each test gets its own empty folder (support/file_test.h).
+class WritePointCloud : public vcm::testing::FileTest {
  protected:
-  void SetUp() override {
-    const std::string test_name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    directory_ = fs::temp_directory_path() /
-                 ("vcm-write-test-" + test_name + "-" + std::to_string(::getpid()));
-    fs::remove_all(directory_);
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::permissions(directory_, fs::perms::owner_all, fs::perm_options::add, ignored);
-    fs::remove_all(directory_, ignored);
-  }
-
-  std::string path_of(const std::string& name) const { return (directory_ / name).string(); }
+  WritePointCloud() : FileTest("write") {}
 
   /// Names of the files in the test folder.
   std::vector<std::string> folder_contents() const {
@@ -53,8 +41,6 @@ class WritePointCloud : public ::testing::Test {
     }
     return names;
   }
-
-  fs::path directory_;
 };
 
 std::string read_text(const std::string& path) {
