@@ -135,7 +135,7 @@ void say_the_deal(const std::vector<Tile>& tiles, const std::vector<std::vector<
   const auto [least, most] = std::minmax_element(loads.begin(), loads.end());
   std::fprintf(stderr, "[vcm] %zu processes: %zu tiles of at most %zu points (%s), %.2f points processed per point owned, %s to %s per process\n",
                shares.size(), tiles.size(), tile_points,
-               tile_points_given ? "--tile-points" : "default ceil(N / 2K), at least 20000; --tile-points sets it",
+               tile_points_given ? "--tile-points" : "the default for this count of processes, docs/scale.md; --tile-points sets it",
                static_cast<double>(processed) / static_cast<double>(point_count), load_text(*least).c_str(), load_text(*most).c_str());
 }
 
@@ -185,7 +185,7 @@ Outcome estimate_in_one_piece(const MpiSession& session, bool tile_points_given,
   if (session.rank() == 0)
     std::fprintf(stderr, "[vcm] %d processes: the %lld points fit one tile of %zu (%s): process 0 runs it alone\n", session.size(),
                  static_cast<long long>(run.cloud.positions.rows()), *run.options.tile_points,
-                 tile_points_given ? "--tile-points" : "the default, ceil(N / 2K), at least 20000");
+                 tile_points_given ? "--tile-points" : "the default, at least 20000");
   return session.agree(outcome_of([&] {
     if (session.rank() == 0) run.estimates = estimate(run.cloud.positions, run.options);
   }));
@@ -246,8 +246,14 @@ Outcome write_output(const MpiSession& session, const std::string& output, bool 
 }  // namespace
 
 std::size_t default_tile_points(std::size_t point_count, int processes) {
-  const std::size_t parts = 2 * static_cast<std::size_t>(std::max(processes, 1));
-  return std::max((point_count + parts - 1) / parts, kSmallestDefaultTile);
+  // The k-d split halves parts, so ceil(N / P) makes P tiles for P a power of two. The fewest
+  // such that K processes get shares within 25% of N / K each: a tile count that K divides
+  // (K a power of two), else at most 8K (ceil(P / K) K <= P + K <= 1.25 P once P >= 4K).
+  const auto process_count = static_cast<std::size_t>(std::max(processes, 1));
+  std::size_t tile_count = 1;
+  while (tile_count < process_count || 4 * ((tile_count + process_count - 1) / process_count) * process_count > 5 * tile_count)
+    tile_count *= 2;
+  return std::max((point_count + tile_count - 1) / tile_count, kSmallestDefaultTile);
 }
 
 std::size_t tile_load(const Tile& tile) { return tile.owned.empty() ? 0 : tile.owned.size() + tile.halo.size(); }

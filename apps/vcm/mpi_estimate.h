@@ -19,13 +19,15 @@
 
 namespace vcm::cli {
 
-/// The smallest tile a shared run makes by default: below it the halo would cost more than the
-/// tile (about 1.3 points processed per point owned at 100k points of a surface, 1.4 at 50k).
+/// The smallest tile a shared run makes by default: smaller tiles cost more halo than they gain
+/// (400k points of a noisy surface, default radii: 1.13 points processed per point owned with 2
+/// tiles, 1.27 with 4, 1.41 with 8).
 inline constexpr std::size_t kSmallestDefaultTile = 20000;
 
-/// The tile size of a shared run without --tile-points: ceil(N / 2K), at least
-/// kSmallestDefaultTile, so that each of the K processes gets about two tiles (the k-d split
-/// halves parts: 2K to 4K tiles).
+/// The tile size of a shared run without --tile-points: ceil(N / P), at least
+/// kSmallestDefaultTile, P the fewest tiles (a power of two, as the k-d split makes them) that
+/// K processes share within 25% of an even share: P = K for K a power of two, 8 for K = 3, at
+/// most 8K. Fewer tiles, less halo.
 [[nodiscard]] std::size_t default_tile_points(std::size_t point_count, int processes);
 
 /// What a tile costs: the points it processes (owned and halo), none for a tile that owns none.
