@@ -5,6 +5,7 @@
 #include "estimate_command.h"
 
 #include "estimate_options.h"
+#include "memory_budget.h"
 #include "mpi_estimate.h"
 #include "output_paths.h"
 #include "vcm/io/read_point_cloud.h"
@@ -25,10 +26,30 @@ struct EstimateCommand {
   EstimateSettings settings;
 };
 
+// Whether the options let the pipeline run in tiles (tiles.h: the exact method in 3D, no δ-VCM).
+bool can_tile(const EstimateOptions& options, int dimension) {
+  return dimension == 3 && options.method == VcmMethod::Exact && !options.robust_neighbors;
+}
+
+// --tile-points as --max-memory (or the available memory) decides, once the point count is known.
+void fit_memory(const EstimateSettings& settings, std::size_t point_count, EstimateOptions& options) {
+  if (options.tile_points || !can_tile(options, settings.dimension)) return;
+  const std::optional<std::uint64_t> budget =
+      settings.max_memory.empty() ? std::nullopt : std::optional(parse_memory_size(settings.max_memory));
+  const MemoryPlan plan = plan_memory(point_count, budget);
+  if (!plan.report.empty()) std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
+  options.tile_points = plan.tile_points;
+}
+
 int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   const EstimateSettings& settings = command.settings;
   if (session.size() > 1) return estimate_across_processes(session, command.input, command.output, settings);
-  const EstimateOptions options = library_options(settings);
+  EstimateOptions options = library_options(settings);
+  if (!settings.max_memory.empty()) {
+    (void)parse_memory_size(settings.max_memory);  // a bad size is a usage error before the reading
+    if (!can_tile(options, settings.dimension))
+      throw std::invalid_argument("--max-memory is available with --method exact in 3D, without --robust");
+  }
   // Fail before the computation, not after it: options that do not apply (usage, as CLI11's own
   // checks), then an output that is not .ply/.csv/.pcd in a writable folder.
   validate(options, settings.dimension);
@@ -39,6 +60,7 @@ int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   std::vector<OutputColumn> columns;
   if (settings.dimension == 3) {
     const PointCloud cloud = read_input_cloud(command.input);
+    fit_memory(settings, static_cast<std::size_t>(cloud.positions.rows()), options);
     const Estimates estimates = estimate(cloud.positions, options);
     columns = estimate_columns(estimates);
     table = estimate_table(cloud.positions, estimates);

@@ -100,10 +100,17 @@ void add_any_dimension_options(CLI::App& command, EstimateSettings& settings) {
 }
 
 void add_tile_options(CLI::App& command, EstimateSettings& settings) {
-  command.add_option("--tile-points", settings.tile_points,
-                     "Process the cloud in tiles of at most N points, each with the halo its estimates need "
-                     "(3.5r + max(2R, 1.5r) with R <= r): the same output in less memory (exact method in 3D; default: one piece)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  CLI::Option* tile_points =
+      command.add_option("--tile-points", settings.tile_points,
+                         "Process the cloud in tiles of at most N points, each with the halo its estimates need "
+                         "(3.5r + max(2R, 1.5r) with R <= r): the same output in less memory (exact method in 3D; "
+                         "default: one piece, or tiles when it would not fit, see --max-memory)")
+          ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
+  command.add_option("--max-memory", settings.max_memory,
+                     "Peak memory budget, e.g. 4G or 800M: tiles as small as it needs (default: 90% of the available "
+                     "memory; the choice is printed). The cloud's coordinates and estimates stay in memory, about "
+                     "430 bytes a point")
+      ->excludes(tile_points);
 }
 
 EstimateOptions library_options(const EstimateSettings& settings) {

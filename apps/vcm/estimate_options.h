@@ -34,7 +34,8 @@ struct EstimateSettings {
   std::int64_t samples = 0;         //!< --samples; 0 = the method's default
   std::uint64_t seed = 1;           //!< --seed
   int dimension = 3;                //!< --dimension D: read the first D coordinates
-  std::uint64_t tile_points = 0;    //!< --tile-points N; 0 = in one piece
+  std::uint64_t tile_points = 0;    //!< --tile-points N; 0 = in one piece (or as --max-memory decides)
+  std::string max_memory;           //!< --max-memory SIZE; empty = against the available memory
 };
 
 /// Registers the INPUT positional and -o,--output, as every cloud-to-cloud subcommand takes them.
@@ -47,7 +48,7 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings);
 /// Registers --method, --samples, --seed and --dimension (`vcm estimate` only).
 void add_any_dimension_options(CLI::App& command, EstimateSettings& settings);
 
-/// Registers --tile-points (`vcm estimate` only).
+/// Registers --tile-points and --max-memory (`vcm estimate` only).
 void add_tile_options(CLI::App& command, EstimateSettings& settings);
 
 /// The library's options for `settings`, reporting on stderr: each log line as "[vcm] <line>",

@@ -163,6 +163,9 @@ Outcome check_options(const MpiSession& session, const EstimateSettings& setting
     run.options = library_options(settings);
     validate(run.options, settings.dimension);
     check_tiles_apply(run.options, settings.dimension);
+    if (!settings.max_memory.empty())
+      throw std::invalid_argument("--max-memory is not available under mpirun (every process holds the whole cloud): "
+                                  "use --tile-points");
     if (session.rank() == 0) check_cloud_output_path("--output", output);
   }));
   if (session.rank() != 0) run.options.log = nullptr, run.options.progress = nullptr;

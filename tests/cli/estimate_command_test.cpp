@@ -412,3 +412,31 @@ TEST_F(EstimateCommand, TilePointsGivesTheInCoreEstimatesAndSaysSo) {
   EXPECT_EQ(refused.exit_code, 1) << refused.output;
   EXPECT_NE(refused.output.find("--tile-points is available with --method exact in 3D"), std::string::npos) << refused.output;
 }
+
+// --max-memory: a cloud whose one-piece run would exceed the budget runs in tiles and peaks
+// within SIZE + 64 MiB (peak resident set measured by /usr/bin/time); a budget too small for the
+// whole cloud's coordinates and estimates, or not a size, is a usage error naming the option.
+TEST_F(EstimateCommand, MaxMemoryTilesTheCloudToFitTheBudget) {
+  if (!fs::exists("/usr/bin/time")) GTEST_SKIP() << "/usr/bin/time (Debian package time) is not installed";
+  const std::string input = sphere_xyz(150000);
+  const std::string output = (folder_ / "out.ply").string();
+  const RunResult run = run_vcm("estimate " + input + " -o " + output + " --max-memory 100M", "/usr/bin/time -f 'peak_kb %M' ");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("(--max-memory): tiles of at most"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find(" tiles, halo "), std::string::npos) << run.output;
+  const std::size_t at = run.output.rfind("peak_kb ");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  const double peak_mib = std::stod(run.output.substr(at + 8)) / 1024.0;
+  EXPECT_LE(peak_mib, 100.0 + 64.0) << run.output;
+  std::printf("[ memory   ] 150k points, --max-memory 100M: peak %.0f MiB\n", peak_mib);
+
+  const RunResult too_small = run_vcm("estimate " + input + " -o " + output + " --max-memory 20M");
+  EXPECT_EQ(too_small.exit_code, 1) << too_small.output;
+  EXPECT_NE(too_small.output.find("--max-memory 20 MiB is too small: 150000 points need about"), std::string::npos)
+      << too_small.output;
+  const RunResult not_a_size = run_vcm("estimate " + input + " -o " + output + " --max-memory 12X");
+  EXPECT_EQ(not_a_size.exit_code, 1) << not_a_size.output;
+  EXPECT_NE(not_a_size.output.find("--max-memory: expected a size such as 96M"), std::string::npos) << not_a_size.output;
+  const RunResult robust = run_vcm("estimate " + input + " -o " + output + " --max-memory 1G --robust 10");
+  EXPECT_EQ(robust.exit_code, 1) << robust.output;
+}
