@@ -61,9 +61,9 @@ int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   if (settings.dimension == 3) {
     const PointCloud cloud = read_input_cloud(command.input);
     fit_memory(settings, static_cast<std::size_t>(cloud.positions.rows()), options);
-    const Estimates estimates = estimate(cloud.positions, options);
+    Estimates estimates = estimate(cloud.positions, options);
     columns = estimate_columns(estimates);
-    table = estimate_table(cloud.positions, estimates);
+    table = estimate_table(cloud.positions, std::move(estimates));
   } else {
     const PointsNd points = read_input_coordinates(command.input, settings.dimension);
     const Estimates estimates = estimate(points, options);

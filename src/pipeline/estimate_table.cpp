@@ -7,6 +7,7 @@
 
 #include <cassert>
 #include <stdexcept>
+#include <type_traits>
 
 namespace vcm {
 namespace {
@@ -51,26 +52,40 @@ std::vector<OutputColumn> estimate_columns(const Estimates& estimates) {
   return columns;
 }
 
-Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, const Estimates& estimates) {
+namespace {
+
+// The table of estimate_table(); with Released = true each array of `estimates` is freed once
+// copied, so that the peak holds the table and one array rather than both whole.
+template <bool Released, class EstimatesRef>
+Eigen::MatrixXd make_table(const Eigen::Ref<const PointsNd>& points, EstimatesRef& estimates) {
   if (points.cols() != estimates.dimension || points.rows() != estimates.edge_scores.rows())
     throw std::invalid_argument("estimate_table: points are " + std::to_string(points.rows()) + " by " +
                                 std::to_string(points.cols()) + ", the estimates are for " +
                                 std::to_string(estimates.edge_scores.rows()) + " points in dimension " +
                                 std::to_string(estimates.dimension));
   const std::vector<OutputColumn> columns = estimate_columns(estimates);
+  const bool features = has_features(estimates), raw = estimates.raw_vcm.rows() > 0;
   Eigen::MatrixXd table(points.rows(), static_cast<Eigen::Index>(columns.size()));
   // One source at a time, each in parallel: each pass streams one array and the table's columns
   // it fills, rather than every array at once.
   Eigen::Index next_column = 0;
-  const auto fill = [&](const auto& source) {
+  const auto fill = [&](auto& source) {
     const Eigen::Index first = next_column, width = source.cols();
     next_column += width;
     tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16384), [&](const tbb::blocked_range<Eigen::Index>& rows) {
       for (Eigen::Index i = rows.begin(); i != rows.end(); ++i)
         table.row(i).segment(first, width) = source.row(i).template cast<double>();
     });
+    if constexpr (Released) source = std::remove_cvref_t<decltype(source)>();
   };
-  fill(points);
+  const auto fill_points = [&] {
+    const Eigen::Index width = points.cols();
+    next_column += width;
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, points.rows(), 16384), [&](const tbb::blocked_range<Eigen::Index>& rows) {
+      for (Eigen::Index i = rows.begin(); i != rows.end(); ++i) table.row(i).head(width) = points.row(i);
+    });
+  };
+  fill_points();
   fill(estimates.normals);
   fill(estimates.eigenvalues);
   if (estimates.dimension == 2) {
@@ -79,7 +94,7 @@ Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, const E
     fill(estimates.corner);
   } else {
     fill(estimates.edge_scores);
-    if (estimates.dimension == 3 && has_features(estimates)) {
+    if (estimates.dimension == 3 && features) {
       fill(estimates.principal_curvatures);
       fill(estimates.principal_directions);
       fill(estimates.mean_abs_curvature);
@@ -88,10 +103,20 @@ Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, const E
       fill(estimates.corner);
       fill(estimates.boundary);
     }
-    if (estimates.dimension == 3 && estimates.raw_vcm.rows() > 0) fill(estimates.raw_vcm);
+    if (estimates.dimension == 3 && raw) fill(estimates.raw_vcm);
   }
   assert(next_column == table.cols());
   return table;
+}
+
+}  // namespace
+
+Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, const Estimates& estimates) {
+  return make_table<false>(points, estimates);
+}
+
+Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, Estimates&& estimates) {
+  return make_table<true>(points, estimates);
 }
 
 }  // namespace vcm

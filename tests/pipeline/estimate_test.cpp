@@ -133,3 +133,20 @@ TEST(Segment, ThreeFacesOfACubeCornerAreThreePatches) {
 }
 
 }  // namespace
+
+namespace {
+
+// The table from estimates handed over (the CLI's write) is the table from a copy, and the
+// arrays are freed.
+TEST(EstimateTable, FromEstimatesHandedOverIsTheSameTable) {
+  const vcm::Points points = unit_sphere(1500, 41);
+  vcm::Estimates estimates = vcm::estimate(points, {.raw_vcm = true});
+  const Eigen::MatrixXd copied = vcm::estimate_table(points, estimates);
+  const Eigen::MatrixXd handed_over = vcm::estimate_table(points, std::move(estimates));
+  EXPECT_EQ(copied, handed_over);
+  EXPECT_EQ(estimates.normals.size(), 0);  // NOLINT(bugprone-use-after-move): the contract under test
+  EXPECT_EQ(estimates.raw_vcm.size(), 0);
+  EXPECT_EQ(estimates.edge.size(), 0);
+}
+
+}  // namespace

@@ -142,6 +142,11 @@ struct Estimates {
 /// #P by estimate_columns().size(): the positions, then the estimates, row i for points.row(i).
 [[nodiscard]] Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, const Estimates& estimates);
 
+/// The same table from estimates that are no longer needed: each array is freed once copied, so
+/// that the peak holds the table and one array (the CLI's write: ~230 rather than ~420 bytes a
+/// point). `estimates` is left with empty arrays.
+[[nodiscard]] Eigen::MatrixXd estimate_table(const Eigen::Ref<const PointsNd>& points, Estimates&& estimates);
+
 /// Parses an option value as the CLI spells it, or throws std::invalid_argument with the CLI's
 /// message ("--kernel: foo not in {ball,hat,knn}").
 [[nodiscard]] Kernel parse_kernel(std::string_view name);
