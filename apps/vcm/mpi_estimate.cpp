@@ -232,6 +232,7 @@ Outcome estimate_shared_tiles(const MpiSession& session, bool tile_points_given,
       unpack_rows(next, rows, widths, run.estimates);
       next += rows.size() * static_cast<std::size_t>(width);
     }
+    add_share_warnings(run.estimates, run.options);  // the whole cloud's flags, as one process warns
   }));
 }
 

@@ -242,6 +242,10 @@ std::vector<Tile> plan_tiles(const Points& points, const EstimateOptions& option
   });
 }
 
+void add_share_warnings(Estimates& estimates, const EstimateOptions& options) {
+  detail::warn_if_mostly_features(estimates, detail::Report(options));
+}
+
 Estimates detail::estimate_tiled(const Points& points, const EstimateOptions& options) {
   const Report report(options);
   const CloudContext context = cloud_context(points, spatial_copy(points).points, options, report);

@@ -274,6 +274,13 @@ TEST(Tiles, ProcessesSharingTheTilesGiveTheWholeRunTogether) {
     }
   expect_same(vcm::estimate(points), whole, "planned tiles");
   EXPECT_THROW((void)vcm::estimate_tiles(points, tiles, options, {tiles.size()}), std::invalid_argument);
+  // The share of edge points is the whole cloud's: a share warns of nothing, the whole is told.
+  Estimates put_together = whole;
+  put_together.warnings.clear();
+  put_together.edge.setOnes();
+  vcm::add_share_warnings(put_together, options);
+  ASSERT_EQ(put_together.warnings.size(), 1u);
+  EXPECT_NE(put_together.warnings[0].find("100% of the points are flagged as sharp edges"), std::string::npos);
   EXPECT_THROW((void)vcm::plan_tiles(points, {}), std::invalid_argument);
 }
 

@@ -70,4 +70,10 @@ struct Tile {
 [[nodiscard]] Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
                                        const std::vector<std::size_t>& selected);
 
+/// The warnings estimate() gives on the whole cloud's flags (most points edges, or most on an open
+/// border: radii that do not fit the cloud), for estimates put together from the shares of the
+/// tiles, which estimate_tiles(..., selected) leaves out: added to estimates.warnings, each sent
+/// to options.log as estimate() sends it.
+void add_share_warnings(Estimates& estimates, const EstimateOptions& options);
+
 }  // namespace vcm
