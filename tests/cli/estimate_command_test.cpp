@@ -416,6 +416,20 @@ TEST_F(EstimateCommand, TilePointsGivesTheInCoreEstimatesAndSaysSo) {
 // --max-memory: a cloud whose one-piece run would exceed the budget runs in tiles and peaks
 // within SIZE + 64 MiB (peak resident set measured by /usr/bin/time); a budget too small for the
 // whole cloud's coordinates and estimates, or not a size, is a usage error naming the option.
+// AddressSanitizer's shadow memory and quarantine multiply a program's resident set: the peak
+// bound holds for the program as built for users, not under it.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 TEST_F(EstimateCommand, MaxMemoryTilesTheCloudToFitTheBudget) {
   if (!fs::exists("/usr/bin/time")) GTEST_SKIP() << "/usr/bin/time (Debian package time) is not installed";
   const std::string input = sphere_xyz(150000);
@@ -427,7 +441,7 @@ TEST_F(EstimateCommand, MaxMemoryTilesTheCloudToFitTheBudget) {
   const std::size_t at = run.output.rfind("peak_kb ");
   ASSERT_NE(at, std::string::npos) << run.output;
   const double peak_mib = std::stod(run.output.substr(at + 8)) / 1024.0;
-  EXPECT_LE(peak_mib, 100.0 + 64.0) << run.output;
+  if (!kAddressSanitizer) EXPECT_LE(peak_mib, 100.0 + 64.0) << run.output;
   std::printf("[ memory   ] 150k points, --max-memory 100M: peak %.0f MiB\n", peak_mib);
 
   const RunResult too_small = run_vcm("estimate " + input + " -o " + output + " --max-memory 20M");
