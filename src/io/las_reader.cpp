@@ -23,18 +23,6 @@
 namespace vcm::detail {
 namespace {
 
-/// What the Public Header Block says, checked against the file.
-struct LasHeader {
-  unsigned version_minor = 0;
-  std::size_t header_size = 0;        //!< "Header Size"
-  std::size_t point_data_offset = 0;  //!< "Offset to Point Data"
-  unsigned point_format = 0;          //!< 0 to 10
-  std::size_t record_length = 0;      //!< "Point Data Record Length", >= the format's base size
-  std::uint64_t point_count = 0;      //!< the points to read, <= what the file holds
-  std::array<double, 3> scale{};      //!< finite, non-zero
-  std::array<double, 3> offset{};     //!< finite
-};
-
 template <class Scalar>
 Scalar load(std::string_view bytes, std::size_t at) {
   std::array<char, sizeof(Scalar)> raw{};
@@ -179,7 +167,9 @@ void read_point_count(const std::string& file, std::string_view bytes, LasHeader
   }
 }
 
-LasHeader read_header(const std::string& file, std::string_view bytes) {
+}  // namespace
+
+LasHeader read_las_header(const std::string& file, std::string_view bytes) {
   LasHeader header;
   header.version_minor = check_signature_and_version(file, bytes);
   read_layout(file, bytes, header);
@@ -188,6 +178,8 @@ LasHeader read_header(const std::string& file, std::string_view bytes) {
   read_point_count(file, bytes, header);
   return header;
 }
+
+namespace {
 
 /// "dir/scan.laz" → "scan.las"; "dir/scan.las" → "scan_decompressed.las": the output of the
 /// example commands (the file's name only, which keeps the message one short line).
@@ -201,6 +193,10 @@ std::string decompressed_name(const std::filesystem::path& input) {
 
 }  // namespace
 
+std::string las_point_text(std::uint64_t point, std::uint64_t count) {
+  return "point " + std::to_string(point + 1) + " of " + std::to_string(count) + ": ";
+}
+
 void throw_laz_error(const std::string& file, const std::string& why) {
   const std::filesystem::path input(file);
   const std::string name = input.filename().string();
@@ -211,25 +207,27 @@ void throw_laz_error(const std::string& file, const std::string& why) {
                         name + " " + output);
 }
 
+std::array<double, 3> LasHeader::position(std::string_view bytes, std::uint64_t point) const {
+  const std::size_t record = point_data_offset + point * record_length;
+  std::array<double, 3> coordinates{};
+  for (std::size_t axis = 0; axis < 3; ++axis) {
+    // X, Y, Z: int32 at the start of every record format (§2.6); the coordinate is
+    // value × scale + offset (§2.4), in double precision.
+    coordinates[axis] = static_cast<double>(load<std::int32_t>(bytes, record + 4 * axis)) * scale[axis] + offset[axis];
+  }
+  return coordinates;
+}
+
 PointCloud read_las(const std::string& file, std::string_view bytes) {
-  const LasHeader header = read_header(file, bytes);
+  const LasHeader header = read_las_header(file, bytes);
   // The count is at most the file's size over the record length (read_point_count).
   const auto count = static_cast<std::size_t>(header.point_count);
   PointCloudBuilder builder({"x", "y", "z"}, {0, 1, 2}, count);
   for (std::size_t point = 0; point < count; ++point) {
-    const std::size_t record = header.point_data_offset + point * header.record_length;
+    const std::array<double, 3> coordinates = header.position(bytes, point);
     for (std::size_t axis = 0; axis < 3; ++axis) {
-      // X, Y, Z: int32 at the start of every record format (§2.6); the coordinate is
-      // value × scale + offset (§2.4), in double precision.
-      const double value = static_cast<double>(load<std::int32_t>(bytes, record + 4 * axis));
-      const double coordinate = value * header.scale[axis] + header.offset[axis];
-      if (!std::isfinite(coordinate)) {
-        check_coordinate(file, 0,
-                         "point " + std::to_string(point + 1) + " of " + std::to_string(count) +
-                             ": ",
-                         coordinate);
-      }
-      builder.set(point, axis, coordinate);
+      if (!std::isfinite(coordinates[axis])) check_coordinate(file, 0, las_point_text(point, count), coordinates[axis]);
+      builder.set(point, axis, coordinates[axis]);
     }
   }
   return builder.finish(file, count);

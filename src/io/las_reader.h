@@ -10,10 +10,34 @@
 
 #include "io/read_support.h"
 
+#include <array>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace vcm::detail {
+
+/// What the Public Header Block says, checked against the file.
+struct LasHeader {
+  unsigned version_minor = 0;
+  std::size_t header_size = 0;        //!< "Header Size"
+  std::size_t point_data_offset = 0;  //!< "Offset to Point Data"
+  unsigned point_format = 0;          //!< 0 to 10
+  std::size_t record_length = 0;      //!< "Point Data Record Length", >= the format's base size
+  std::uint64_t point_count = 0;      //!< the points to read, <= what the file holds
+  std::array<double, 3> scale{};      //!< finite, non-zero
+  std::array<double, 3> offset{};     //!< finite
+
+  /// x y z of point record `point` (< point_count) in the file's bytes (not checked finite).
+  [[nodiscard]] std::array<double, 3> position(std::string_view bytes, std::uint64_t point) const;
+};
+
+/// The header of a LAS file, checked against the file's size.
+/// @throws InputError as read_las() does for the header
+[[nodiscard]] LasHeader read_las_header(const std::string& file, std::string_view bytes);
+
+/// "point 5 of 1000: ", the prefix of a message about one point record.
+[[nodiscard]] std::string las_point_text(std::uint64_t point, std::uint64_t count);
 
 /// Reads a LAS file.
 /// @param[in] file   the path, for messages

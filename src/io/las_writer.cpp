@@ -48,7 +48,8 @@ double round_to_power_of_ten(double value, int exponent) {
   return std::fabs(units) < exact_integers ? std::nearbyint(units) * step : value;
 }
 
-/// Per axis, the smallest and largest coordinate. @throws std::invalid_argument if not finite
+}  // namespace
+
 void coordinate_bounds(const LasLayout& layout, const Eigen::Ref<const Eigen::MatrixXd>& values,
                        std::array<double, 3>& low, std::array<double, 3>& high) {
   constexpr std::array<const char*, 3> names{"x", "y", "z"};
@@ -63,6 +64,8 @@ void coordinate_bounds(const LasLayout& layout, const Eigen::Ref<const Eigen::Ma
     high[axis] = column.maxCoeff();
   }
 }
+
+namespace {
 
 /// Quantizes every coordinate on the grid; false when one falls outside the int32 range.
 bool quantize_all(const LasLayout& layout, const Eigen::Ref<const Eigen::MatrixXd>& values,

@@ -65,6 +65,11 @@ struct LasGrid {
 [[nodiscard]] LasGrid las_grid(const LasLayout& layout,
                                const Eigen::Ref<const Eigen::MatrixXd>& values);
 
+/// Per axis, the smallest and largest coordinate of the rows.
+/// @throws std::invalid_argument naming the column if one is not finite
+void coordinate_bounds(const LasLayout& layout, const Eigen::Ref<const Eigen::MatrixXd>& values,
+                       std::array<double, 3>& low, std::array<double, 3>& high);
+
 /// The Public Header Block (375 bytes) and the Extra Bytes VLR, up to the first point record.
 /// The bounds are those of the quantized points, as a reader computes them; the creation date is
 /// today's (UTC); the generating software "vcm <version>".

@@ -281,4 +281,52 @@ PointCloud read_ply(const std::string& file, std::string_view bytes) {
   return read_binary_body(file, header, bytes, *vertex, columns);
 }
 
+std::array<double, 3> PlyVertexRecords::position(std::string_view bytes, std::uint64_t index) const {
+  const char* record = bytes.data() + first_byte + index * stride;
+  return {decode(xyz_type[0], record + xyz_offset[0], swap_bytes), decode(xyz_type[1], record + xyz_offset[1], swap_bytes),
+          decode(xyz_type[2], record + xyz_offset[2], swap_bytes)};
+}
+
+std::optional<PlyVertexRecords> ply_vertex_records(const std::string& file, std::string_view bytes) {
+  const PlyHeader header = parse_ply_header(file, bytes);
+  // ASCII, or not one vertex element: read_ply() reads it, or says what is wrong.
+  const auto vertex_elements = std::count_if(header.elements.begin(), header.elements.end(),
+                                             [](const PlyElement& element) { return element.name == "vertex"; });
+  if (header.format == PlyFormat::Ascii || vertex_elements != 1) return std::nullopt;
+  PlyVertexRecords records;
+  records.swap_bytes = (header.format == PlyFormat::BinaryBigEndian) != (std::endian::native == std::endian::big);
+  std::size_t position = header.body_offset;
+  for (const PlyElement& element : header.elements) {
+    std::size_t stride = 0;
+    for (const PlyProperty& property : element.properties) {
+      if (property.is_list) return std::nullopt;
+      stride += size_of(property.type);
+    }
+    if (stride == 0) continue;
+    const std::uint64_t fitting = (bytes.size() - std::min(position, bytes.size())) / stride;
+    if (element.count > fitting) throw_truncated(file, "binary", element, fitting);
+    if (element.name != "vertex") {
+      position += element.count * stride;
+      continue;
+    }
+    const VertexColumns columns = vertex_columns(file, element);
+    std::size_t offset = 0;
+    for (std::size_t index = 0; index < element.properties.size(); ++index) {
+      const PlyProperty& property = element.properties[index];
+      for (std::size_t axis = 0; axis < 3; ++axis) {
+        if (columns.column_of_property[index] != columns.xyz[axis]) continue;
+        records.xyz_offset[axis] = offset;
+        records.xyz_type[axis] = property.type;
+      }
+      offset += size_of(property.type);
+    }
+    records.first_byte = position;
+    records.stride = stride;
+    records.count = element.count;
+    return records;
+  }
+  // A vertex element without properties: read_ply() says what is wrong with it.
+  return std::nullopt;
+}
+
 }  // namespace vcm::detail

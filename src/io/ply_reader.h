@@ -7,6 +7,11 @@
 
 #include "io/read_support.h"
 
+#include "io/ply_header.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -18,5 +23,25 @@ namespace vcm::detail {
 /// @return positions #P by 3 and one extra per other scalar vertex property, #P >= 4
 /// @throws InputError naming the file and, for header and ASCII-body problems, the line
 [[nodiscard]] PointCloud read_ply(const std::string& file, std::string_view bytes);
+
+/// Where a binary PLY's vertex records lie, for a reader that decodes them a chunk at a time.
+struct PlyVertexRecords {
+  std::size_t first_byte = 0;  //!< of the first vertex
+  std::size_t stride = 0;      //!< bytes per vertex
+  std::uint64_t count = 0;     //!< vertices, all within the file
+  std::array<std::size_t, 3> xyz_offset{};  //!< of x, y, z within a vertex
+  std::array<ScalarType, 3> xyz_type{};
+  bool swap_bytes = false;
+
+  /// The x y z of vertex `index` (< count) in the file's bytes.
+  [[nodiscard]] std::array<double, 3> position(std::string_view bytes, std::uint64_t index) const;
+};
+
+/// The vertex records of a binary PLY whose vertices have fixed size: no list property in the
+/// vertex element nor in an element before it. Empty for an ASCII PLY or lists there, which
+/// read_ply() reads whole.
+/// @throws InputError as read_ply() does for the header, and "file: truncated binary body:
+///         expected 1000 vertices, file ends after 412"
+[[nodiscard]] std::optional<PlyVertexRecords> ply_vertex_records(const std::string& file, std::string_view bytes);
 
 }  // namespace vcm::detail

@@ -11,6 +11,7 @@
 #include "io/pcd_reader.h"
 #include "io/ply_reader.h"
 #include "io/read_support.h"
+#include "io/text_rows.h"
 #include "vcm/errors.h"
 
 #include <algorithm>
@@ -40,8 +41,9 @@ std::string lower_case(std::string_view text) {
   return lowered;
 }
 
-/// Whether an XYZ line holds data (not blank, not a '#' comment); first is its first token.
-bool is_xyz_data(std::string_view line, std::string_view& first) {
+/// Whether an XYZ line holds data (not blank, not a '#' comment).
+bool is_xyz_data(std::string_view line) {
+  std::string_view first;
   return next_token(line, first) && first.front() != '#';
 }
 
@@ -52,11 +54,10 @@ PointCloud read_xyz(const std::string& file, std::string_view text) {
   std::size_t first_count = 0;
   LineReader scan(text);
   std::string_view line;
-  std::string_view token;
   while (scan.next(line)) {
-    if (!is_xyz_data(line, token)) continue;
+    if (!is_xyz_data(line)) continue;
     if (data_lines++ > 0) continue;
-    std::string_view rest = line;
+    std::string_view rest = line, token;
     while (next_token(rest, token)) ++first_count;
   }
   const std::size_t column_count = first_count == 6 ? 6 : 3;  // other counts fail below
@@ -65,123 +66,32 @@ PointCloud read_xyz(const std::string& file, std::string_view text) {
   PointCloudBuilder builder(names, {0, 1, 2}, data_lines);
 
   LineReader lines(text);
-  std::size_t first_data_line = 0;
+  detail::XyzRows rows(file);
   std::size_t row = 0;
   std::array<double, 6> values{};
   while (lines.next(line)) {
-    if (!is_xyz_data(line, token)) continue;
-    std::string_view rest = line;
-    std::size_t count = 0;
-    while (next_token(rest, token)) {
-      if (count < values.size() && !parse_double(token, values[count])) {
-        throw_input_error(file, lines.line_number(), "non-numeric token " + quote_token(token));
-      }
-      ++count;
-    }
-    if (count != 3 && count != 6) {
-      throw_input_error(file, lines.line_number(),
-                        "expected 3 or 6 numbers, got " + std::to_string(count));
-    }
-    if (first_data_line == 0) first_data_line = lines.line_number();
-    if (count != column_count) {
-      throw_input_error(file, lines.line_number(),
-                        "expected " + std::to_string(column_count) + " numbers as on line " +
-                            std::to_string(first_data_line) + ", got " + std::to_string(count));
-    }
-    for (std::size_t column = 0; column < count; ++column) {
-      if (column < 3) check_coordinate(file, lines.line_number(), "", values[column]);
-      builder.set(row, column, values[column]);
-    }
+    if (!rows.parse(line, lines.line_number(), values)) continue;
+    for (std::size_t column = 0; column < rows.columns(); ++column) builder.set(row, column, values[column]);
     ++row;
   }
   return builder.finish(file, row);
 }
 
-/// Splits a CSV line at commas, each field without surrounding blanks.
-void split_fields(std::string_view line, std::vector<std::string_view>& fields) {
-  fields.clear();
-  for (;;) {
-    const std::size_t comma = line.find(',');
-    fields.push_back(trim_blanks(line.substr(0, comma)));
-    if (comma == std::string_view::npos) return;
-    line.remove_prefix(comma + 1);
-  }
-}
-
 /// .csv: a header row naming the columns, then one row of numbers per point.
 PointCloud read_csv(const std::string& file, std::string_view text) {
-  constexpr std::string_view byte_order_mark = "\xEF\xBB\xBF";
-  if (text.substr(0, byte_order_mark.size()) == byte_order_mark) {
-    text.remove_prefix(byte_order_mark.size());
-  }
-  LineReader lines(text);
-  std::string_view line;
-  std::vector<std::string_view> fields;
-  while (lines.next(line) && trim_blanks(line).empty()) {
-  }
-  if (trim_blanks(line).empty()) throw_input_error(file, 0, "no points");
-  const std::size_t header_line = lines.line_number();
-
-  split_fields(line, fields);
-  std::vector<std::string> names;
-  std::array<std::size_t, 3> xyz_columns{0, 0, 0};
-  std::array<bool, 3> found{false, false, false};
-  constexpr std::array<std::string_view, 3> axis_names{"x", "y", "z"};
-  for (std::string_view name : fields) {
-    if (name.size() >= 2 && name.front() == '"' && name.back() == '"') {
-      name = name.substr(1, name.size() - 2);
-    }
-    if (name.empty()) throw_input_error(file, header_line, "empty column name in the header");
-    const std::string lowered = lower_case(name);
-    const auto axis = std::find(axis_names.begin(), axis_names.end(), lowered);
-    const std::string stored = axis != axis_names.end() ? lowered : std::string(name);
-    if (std::find(names.begin(), names.end(), stored) != names.end()) {
-      throw_input_error(file, header_line, "duplicate column " + quote_token(name));
-    }
-    if (axis != axis_names.end()) {
-      const auto index = static_cast<std::size_t>(axis - axis_names.begin());
-      found[index] = true;
-      xyz_columns[index] = names.size();
-    }
-    names.push_back(stored);
-  }
-  for (std::size_t axis = 0; axis < 3; ++axis) {
-    if (!found[axis]) {
-      throw_input_error(file, header_line,
-                        "header has no " + quote_token(axis_names[axis]) +
-                            " column (the first line must name the columns, e.g. x,y,z)");
-    }
-  }
-
+  LineReader lines(detail::skip_byte_order_mark(text));
+  const detail::CsvColumns columns = detail::read_csv_header(file, lines);
   // Every non-blank line after the header is a row: count them to allocate once.
   std::size_t row_capacity = 0;
+  std::string_view line;
   for (LineReader scan = lines; scan.next(line);) row_capacity += !trim_blanks(line).empty();
-  PointCloudBuilder builder(names, xyz_columns, row_capacity);
-  const std::size_t column_count = names.size();
+  PointCloudBuilder builder(columns.names, columns.xyz, row_capacity);
   std::size_t row = 0;
+  std::vector<double> values;
+  std::vector<std::string_view> fields;
   while (lines.next(line)) {
-    if (trim_blanks(line).empty()) continue;
-    split_fields(line, fields);
-    if (fields.size() != column_count) {
-      throw_input_error(file, lines.line_number(),
-                        "expected " + std::to_string(column_count) + " fields, got " +
-                            std::to_string(fields.size()));
-    }
-    for (std::size_t column = 0; column < column_count; ++column) {
-      double value = 0.0;
-      if (fields[column].empty()) {
-        throw_input_error(file, lines.line_number(),
-                          "empty field in column " + quote_token(names[column]));
-      }
-      if (!parse_double(fields[column], value)) {
-        throw_input_error(file, lines.line_number(),
-                          "non-numeric token " + quote_token(fields[column]));
-      }
-      if (column == xyz_columns[0] || column == xyz_columns[1] || column == xyz_columns[2]) {
-        check_coordinate(file, lines.line_number(), "", value);
-      }
-      builder.set(row, column, value);
-    }
+    if (!detail::parse_csv_row(file, columns, line, lines.line_number(), values, fields)) continue;
+    for (std::size_t column = 0; column < values.size(); ++column) builder.set(row, column, values[column]);
     ++row;
   }
   return builder.finish(file, row);
@@ -272,35 +182,34 @@ PointCloud read_off(const std::string& file, std::string_view text) {
 }  // namespace
 
 PointCloud read_point_cloud(const std::string& path) {
-  std::error_code ignored;
-  if (std::filesystem::is_directory(path, ignored)) throw InputError(path + ": is a directory");
-
-  const std::string extension = lower_case(std::filesystem::path(path).extension().string());
   using Reader = PointCloud (*)(const std::string&, std::string_view);
   Reader reader = nullptr;
-  if (extension == ".ply") {
-    reader = detail::read_ply;
-  } else if (extension == ".xyz" || extension == ".txt") {
-    reader = read_xyz;
-  } else if (extension == ".csv") {
-    reader = read_csv;
-  } else if (extension == ".off") {
-    reader = read_off;
-  } else if (extension == ".pcd") {
-    reader = detail::read_pcd;
-  } else if (extension == ".las") {
-    reader = detail::read_las;
-  } else if (extension == ".laz") {
-    detail::throw_laz_error(path, "");
-  } else if (extension.empty()) {
-    throw InputError(
-        path + ": no file extension to tell the format (accepted: " + accepted_extensions + ")");
-  } else {
-    throw InputError(path + ": unknown file extension " + quote_token(extension) +
-                     " (accepted: " + accepted_extensions + ")");
+  switch (detail::input_format(path)) {
+    case detail::InputFormat::Ply: reader = detail::read_ply; break;
+    case detail::InputFormat::Xyz: reader = read_xyz; break;
+    case detail::InputFormat::Csv: reader = read_csv; break;
+    case detail::InputFormat::Off: reader = read_off; break;
+    case detail::InputFormat::Pcd: reader = detail::read_pcd; break;
+    case detail::InputFormat::Las: reader = detail::read_las; break;
   }
   const detail::FileBytes bytes = detail::load_file(path);
   return reader(path, bytes.view());
+}
+
+detail::InputFormat detail::input_format(const std::string& path) {
+  std::error_code ignored;
+  if (std::filesystem::is_directory(path, ignored)) throw InputError(path + ": is a directory");
+  const std::string extension = lower_case(std::filesystem::path(path).extension().string());
+  if (extension == ".ply") return InputFormat::Ply;
+  if (extension == ".xyz" || extension == ".txt") return InputFormat::Xyz;
+  if (extension == ".csv") return InputFormat::Csv;
+  if (extension == ".off") return InputFormat::Off;
+  if (extension == ".pcd") return InputFormat::Pcd;
+  if (extension == ".las") return InputFormat::Las;
+  if (extension == ".laz") detail::throw_laz_error(path, "");
+  if (extension.empty())
+    throw InputError(path + ": no file extension to tell the format (accepted: " + accepted_extensions + ")");
+  throw InputError(path + ": unknown file extension " + quote_token(extension) + " (accepted: " + accepted_extensions + ")");
 }
 
 }  // namespace vcm

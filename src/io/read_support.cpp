@@ -116,6 +116,35 @@ FileBytes load_file(const std::string& path) {
   }
 }
 
+MappedFile::MappedFile(const std::string& path) {
+  const FileDescriptor file(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (file.get() < 0) throw_input_error(path, 0, "cannot open file (" + errno_text(errno) + ")");
+  struct stat status {};
+  if (::fstat(file.get(), &status) != 0) throw_input_error(path, 0, "cannot read file (" + errno_text(errno) + ")");
+  if (S_ISDIR(status.st_mode)) throw_input_error(path, 0, "is a directory");
+  if (!S_ISREG(status.st_mode)) throw_input_error(path, 0, "not a regular file");
+  size_ = static_cast<std::size_t>(status.st_size);
+  if (size_ == 0) return;  // mmap refuses a length of 0; the view stays empty
+  void* mapped = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, file.get(), 0);
+  if (mapped == MAP_FAILED) throw_input_error(path, 0, "cannot read file (" + errno_text(errno) + ")");
+  data_ = static_cast<const char*>(mapped);
+  (void)::madvise(mapped, size_, MADV_SEQUENTIAL);
+}
+
+MappedFile::~MappedFile() {
+  if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
+}
+
+void MappedFile::release_before(std::size_t offset) {
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  const std::size_t end = std::min(offset, size_) / page * page;
+  if (end <= released_) return;
+  // MADV_DONTNEED on a private mapping that was only read: the pages go, and the file's bytes
+  // come back on the next touch.
+  (void)::madvise(const_cast<char*>(data_) + released_, end - released_, MADV_DONTNEED);
+  released_ = end;
+}
+
 bool parse_double(std::string_view token, double& value) {
   const char* first = token.data();
   const char* const last = first + token.size();

@@ -16,6 +16,14 @@
 
 namespace vcm::detail {
 
+/// The formats read_point_cloud() reads.
+enum class InputFormat { Ply, Xyz, Csv, Off, Pcd, Las };
+
+/// The format of a path, by its extension (any case; .txt is Xyz).
+/// @throws InputError "path: is a directory", the LAZ message for .laz (las_reader.h), "path: no
+///         file extension to tell the format (accepted: ...)", "path: unknown file extension ..."
+[[nodiscard]] InputFormat input_format(const std::string& path);
+
 /// Throws InputError "file:line: what", or "file: what" when line is 0.
 /// @param[in] file  the path as the user gave it
 /// @param[in] line  1-based line number, 0 for none
@@ -39,6 +47,29 @@ class FileBytes {
 /// @throws InputError "path: cannot open file (reason)", "path: is a directory", read errors,
 ///         "path: too large to read into memory (N bytes)"
 [[nodiscard]] FileBytes load_file(const std::string& path);
+
+/// A regular file mapped read-only, for a reader that passes over it once: the pages it has
+/// passed are handed back with release_before(), so that a file larger than memory is read with
+/// a resident set of about one chunk (read_point_chunks.h).
+class MappedFile {
+ public:
+  /// @throws InputError as load_file() does, and "path: not a regular file" for pipes and devices
+  explicit MappedFile(const std::string& path);
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  ~MappedFile();
+
+  [[nodiscard]] std::string_view view() const { return {data_, size_}; }
+
+  /// Drops the whole pages before `offset` from memory; a later read of them maps them again
+  /// from the file (the page cache), so view() stays valid.
+  void release_before(std::size_t offset);
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+  std::size_t released_ = 0;  //!< bytes already handed back, a multiple of the page size
+};
 
 /// Asks the kernel to back a large buffer that is about to be filled with huge pages
 /// (madvise MADV_HUGEPAGE; a hint, ignored where unsupported). First-touch page faults, one per

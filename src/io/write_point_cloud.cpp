@@ -137,13 +137,7 @@ char* format_integer(char* destination, char* end, double value) {
   return std::to_chars(destination, end, static_cast<std::int32_t>(value)).ptr;
 }
 
-void check_arguments(const std::vector<OutputColumn>& columns,
-                     const Eigen::Ref<const Eigen::MatrixXd>& values) {
-  if (static_cast<std::size_t>(values.cols()) != columns.size()) {
-    throw std::invalid_argument("write_point_cloud: values has " + std::to_string(values.cols()) +
-                                " columns but " + std::to_string(columns.size()) +
-                                " columns are described");
-  }
+void check_columns(const std::vector<OutputColumn>& columns) {
   if (columns.empty()) throw std::invalid_argument("write_point_cloud: no columns to write");
   for (std::size_t column = 0; column < columns.size(); ++column) {
     const std::string& name = columns[column].name;
@@ -160,6 +154,18 @@ void check_arguments(const std::vector<OutputColumn>& columns,
         throw std::invalid_argument("write_point_cloud: duplicate column name '" + name + "'");
       }
     }
+  }
+}
+
+// The rows' shape and integer columns; first_row numbers the rows in messages.
+void check_values(const std::vector<OutputColumn>& columns, const Eigen::Ref<const Eigen::MatrixXd>& values,
+                  std::uint64_t first_row) {
+  if (static_cast<std::size_t>(values.cols()) != columns.size()) {
+    throw std::invalid_argument("write_point_cloud: values has " + std::to_string(values.cols()) +
+                                " columns but " + std::to_string(columns.size()) +
+                                " columns are described");
+  }
+  for (std::size_t column = 0; column < columns.size(); ++column) {
     if (!columns[column].integer) continue;
     const auto index = static_cast<Eigen::Index>(column);
     for (Eigen::Index row = 0; row < values.rows(); ++row) {
@@ -170,12 +176,25 @@ void check_arguments(const std::vector<OutputColumn>& columns,
       if (!whole_int32) {
         char text[32];
         *format_number(text, text + sizeof(text) - 1, value) = '\0';
-        throw std::invalid_argument("write_point_cloud: integer column '" + name + "' holds " +
-                                    text + " at row " + std::to_string(row) +
+        throw std::invalid_argument("write_point_cloud: integer column '" + columns[column].name + "' holds " +
+                                    text + " at row " + std::to_string(first_row + static_cast<std::uint64_t>(row)) +
                                     " (0-based), not a whole int32");
       }
     }
   }
+}
+
+OutputFormat output_format(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".csv") return OutputFormat::Csv;
+  if (extension == ".pcd") return OutputFormat::Pcd;
+  if (extension == ".las") return OutputFormat::Las;
+  if (extension == ".ply") return OutputFormat::Ply;
+  throw OutputError(path + ": cannot write " +
+                    (extension.empty() ? std::string("a file without extension")
+                                       : "format '" + extension + "'") +
+                    " (accepted output extensions: .ply, .csv, .pcd, .las)");
 }
 
 void write_ply_header(ChunkedWriter& writer, const std::vector<OutputColumn>& columns,
@@ -270,63 +289,127 @@ void write_text_rows(ChunkedWriter& writer, const std::vector<OutputColumn>& col
 
 }  // namespace
 
-void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
-                       const Eigen::Ref<const Eigen::MatrixXd>& values,
-                       const WriteOptions& options) {
-  std::string extension = std::filesystem::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  OutputFormat format = OutputFormat::Ply;
-  if (extension == ".csv") {
-    format = OutputFormat::Csv;
-  } else if (extension == ".pcd") {
-    format = OutputFormat::Pcd;
-  } else if (extension == ".las") {
-    format = OutputFormat::Las;
-  } else if (extension != ".ply") {
-    throw OutputError(path + ": cannot write " +
-                      (extension.empty() ? std::string("a file without extension")
-                                         : "format '" + extension + "'") +
-                      " (accepted output extensions: .ply, .csv, .pcd, .las)");
-  }
-  check_arguments(columns, values);
+struct PointCloudWriter::State {
+  State(const std::string& path, const std::vector<OutputColumn>& columns, std::uint64_t row_count, const WriteOptions& options)
+      : format(output_format(path)), columns(columns), row_count(row_count), options(options), output(path), writer(output) {}
+
+  OutputFormat format;
+  std::vector<OutputColumn> columns;
+  std::uint64_t row_count = 0, rows_written = 0;
+  WriteOptions options;
+  std::vector<detail::PcdColumn> pcd_fields;
+  detail::LasLayout las_layout;
+  detail::LasGrid las_grid;
+  std::array<double, 3> las_low{}, las_high{};
+  TemporaryOutput output;
+  ChunkedWriter writer;
+};
+
+PointCloudWriter::PointCloudWriter(const std::string& path, const std::vector<OutputColumn>& columns, std::uint64_t row_count,
+                                   const WriteOptions& options, const std::optional<XyzBounds>& xyz_bounds) {
+  const OutputFormat format = output_format(path);
+  check_columns(columns);
+  // Everything that can be refused is checked before the temporary file exists.
   std::vector<detail::PcdColumn> pcd_fields;
   if (format == OutputFormat::Pcd) pcd_fields = detail::pcd_columns(columns);
   detail::LasLayout las_layout;
   detail::LasGrid las_grid;
   if (format == OutputFormat::Las) {
     las_layout = detail::las_layout(columns);
-    las_grid = detail::las_grid(las_layout, values);
+    if (!xyz_bounds) throw std::invalid_argument("write_point_cloud: a .las output needs the bounds of x y z first");
+    // The grid depends on the extreme coordinates only (las_writer.h): two rows holding them.
+    Eigen::MatrixXd extremes = Eigen::MatrixXd::Zero(row_count > 0 ? 2 : 0, static_cast<Eigen::Index>(columns.size()));
+    if (row_count > 0)
+      for (int axis = 0; axis < 3; ++axis) {
+        extremes(0, las_layout.xyz[axis]) = xyz_bounds->low[axis];
+        extremes(1, las_layout.xyz[axis]) = xyz_bounds->high[axis];
+      }
+    las_grid = detail::las_grid(las_layout, extremes);
   }
-
-  TemporaryOutput output(path);
-  ChunkedWriter writer(output);
+  state_ = std::make_unique<State>(path, columns, row_count, options);
+  State& state = *state_;
+  state.pcd_fields = std::move(pcd_fields);
+  state.las_layout = std::move(las_layout);
+  state.las_grid = las_grid;
+  if (xyz_bounds)
+    for (int axis = 0; axis < 3; ++axis) {
+      state.las_low[axis] = xyz_bounds->low[axis];
+      state.las_high[axis] = xyz_bounds->high[axis];
+    }
+  const auto rows = static_cast<Eigen::Index>(row_count);
   if (format == OutputFormat::Csv) {
     std::string header;
     for (const OutputColumn& column : columns) header += (header.empty() ? "" : ",") + column.name;
-    writer.append(header + "\n");
-    write_text_rows(writer, columns, values, ',');
+    state.writer.append(header + "\n");
   } else if (format == OutputFormat::Las) {
-    writer.append(detail::las_header(las_layout, las_grid, values.rows()));
-    write_rows(writer, values.rows(), las_layout.record_length,
-               [&](Eigen::Index row, char* position) {
-                 return detail::format_las_record(las_layout, las_grid, values, row, position);
-               });
+    state.writer.append(detail::las_header(state.las_layout, state.las_grid, rows));
   } else if (format == OutputFormat::Pcd) {
-    writer.append(detail::pcd_header(pcd_fields, values.rows(), options.ascii));
-    write_rows(writer, values.rows(), detail::pcd_row_bytes(pcd_fields, options.ascii),
-               [&](Eigen::Index row, char* position) {
-                 return detail::format_pcd_row(pcd_fields, values, row, options.ascii, position);
-               });
+    state.writer.append(detail::pcd_header(state.pcd_fields, rows, options.ascii));
   } else {
-    write_ply_header(writer, columns, values.rows(), options.ascii);
-    if (options.ascii) {
-      write_text_rows(writer, columns, values, ' ');
-    } else {
-      write_binary_rows(writer, columns, values);
+    write_ply_header(state.writer, columns, rows, options.ascii);
+  }
+}
+
+PointCloudWriter::~PointCloudWriter() = default;
+
+void PointCloudWriter::write(const Eigen::Ref<const Eigen::MatrixXd>& values) {
+  State& state = *state_;
+  check_values(state.columns, values, state.rows_written);
+  if (state.rows_written + static_cast<std::uint64_t>(values.rows()) > state.row_count)
+    throw std::invalid_argument("write_point_cloud: more rows than the " + std::to_string(state.row_count) + " announced");
+  if (state.format == OutputFormat::Las) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const auto column = values.col(state.las_layout.xyz[axis]);
+      if (values.rows() > 0 && !(column.minCoeff() >= state.las_low[axis] && column.maxCoeff() <= state.las_high[axis]))
+        throw std::invalid_argument("write_point_cloud: a .las row's x y z lies outside the bounds given first");
     }
   }
-  writer.flush();
-  output.commit();
+  state.rows_written += static_cast<std::uint64_t>(values.rows());
+  ChunkedWriter& writer = state.writer;
+  const std::vector<OutputColumn>& columns = state.columns;
+  if (state.format == OutputFormat::Csv) {
+    write_text_rows(writer, columns, values, ',');
+  } else if (state.format == OutputFormat::Las) {
+    write_rows(writer, values.rows(), state.las_layout.record_length, [&](Eigen::Index row, char* position) {
+      return detail::format_las_record(state.las_layout, state.las_grid, values, row, position);
+    });
+  } else if (state.format == OutputFormat::Pcd) {
+    write_rows(writer, values.rows(), detail::pcd_row_bytes(state.pcd_fields, state.options.ascii),
+               [&](Eigen::Index row, char* position) {
+                 return detail::format_pcd_row(state.pcd_fields, values, row, state.options.ascii, position);
+               });
+  } else if (state.options.ascii) {
+    write_text_rows(writer, columns, values, ' ');
+  } else {
+    write_binary_rows(writer, columns, values);
+  }
+}
+
+void PointCloudWriter::commit() {
+  State& state = *state_;
+  if (state.rows_written != state.row_count)
+    throw std::invalid_argument("write_point_cloud: " + std::to_string(state.rows_written) + " rows written, " +
+                                std::to_string(state.row_count) + " announced");
+  state.writer.flush();
+  state.output.commit();
+}
+
+void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
+                       const Eigen::Ref<const Eigen::MatrixXd>& values,
+                       const WriteOptions& options) {
+  (void)output_format(path);  // the extension is refused first, as before any other check
+  check_values(columns, values, 0);
+  check_columns(columns);
+  std::optional<XyzBounds> bounds;
+  if (output_format(path) == OutputFormat::Las) {
+    const detail::LasLayout layout = detail::las_layout(columns);
+    std::array<double, 3> low{}, high{};
+    detail::coordinate_bounds(layout, values, low, high);
+    bounds = XyzBounds{{low[0], low[1], low[2]}, {high[0], high[1], high[2]}};
+  }
+  PointCloudWriter writer(path, columns, static_cast<std::uint64_t>(values.rows()), options, bounds);
+  writer.write(values);
+  writer.commit();
 }
 
 }  // namespace vcm

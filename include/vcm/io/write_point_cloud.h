@@ -26,6 +26,9 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -60,5 +63,44 @@ struct WriteOptions {
 void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                        const WriteOptions& options = {});
+
+/// The smallest and largest x, y, z of the rows a .las output will hold.
+struct XyzBounds {
+  Eigen::Vector3d low, high;
+};
+
+/// write_point_cloud() a block of rows at a time, for outputs larger than memory: the header is
+/// written first (the row count, and for .las the bounds of x y z, known before the rows), then
+/// each block, then commit() renames the temporary file onto path. Without commit() (an error, an
+/// interruption) the temporary file is removed and path is left as it was. The bytes are
+/// write_point_cloud()'s for the same rows.
+///
+///   vcm::PointCloudWriter out("big.ply", columns, row_count);
+///   for (...) out.write(block);  // #rows by C
+///   out.commit();
+class PointCloudWriter {
+ public:
+  /// @param[in] xyz_bounds  required for .las (its grid is chosen from them), ignored otherwise
+  /// @throws as write_point_cloud() does for the path and the columns; std::invalid_argument for
+  ///         a .las output without xyz_bounds
+  PointCloudWriter(const std::string& path, const std::vector<OutputColumn>& columns, std::uint64_t row_count,
+                   const WriteOptions& options = {}, const std::optional<XyzBounds>& xyz_bounds = std::nullopt);
+  PointCloudWriter(const PointCloudWriter&) = delete;
+  PointCloudWriter& operator=(const PointCloudWriter&) = delete;
+  ~PointCloudWriter();
+
+  /// Appends rows. @throws as write_point_cloud() does for the values (rows numbered from the
+  /// first row of the file), std::invalid_argument beyond row_count rows or, for .las, for an
+  /// x y z outside xyz_bounds; vcm::OutputError when the file cannot be written
+  void write(const Eigen::Ref<const Eigen::MatrixXd>& values);
+
+  /// Closes and renames the file. @throws std::invalid_argument unless row_count rows were
+  /// written; vcm::OutputError
+  void commit();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace vcm
