@@ -1,6 +1,8 @@
 // src/estimate/height_fit_curvature.cpp — see the header.
 #include "vcm/estimate/height_fit_curvature.h"
 
+#include "vcm/estimate/default_radii.h"
+
 #include "estimate/validate_analysis.h"
 
 #include "common/biweight.h"
@@ -150,13 +152,17 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, con
 int typical_ball_count(const Points& points, double radius) {
   if (points.rows() == 0) return 0;
   const KdTree tree(points);
-  const Eigen::Index probes = std::min<Eigen::Index>(1000, points.rows());
   std::vector<int> counts;
   std::vector<Neighbor> found;
-  for (Eigen::Index k = 0; k < probes; ++k) {
-    tree.within_radius(points.row(k * points.rows() / probes).transpose(), radius, found);
+  for (const Eigen::Index row : probe_rows(points.rows())) {
+    tree.within_radius(points.row(row).transpose(), radius, found);
     counts.push_back(static_cast<int>(found.size()));
   }
+  return median_ball_count(std::move(counts));
+}
+
+int median_ball_count(std::vector<int> counts) {
+  if (counts.empty()) return 0;
   std::nth_element(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2), counts.end());
   return counts[counts.size() / 2];
 }

@@ -45,18 +45,13 @@ void check_range(const char* option, Integer value, Integer low, Integer high) {
 // too little (a 3,000-point sphere with r = 0.1 holds ~7). Sampled, as suggest_radii does.
 constexpr double kFewestMeanNeighbours = 15.0;
 
-void warn_if_sparse(const Points& points, double convolution_radius, Kernel kernel, const detail::Report& report,
-                    std::vector<std::string>& warnings) {
-  if (kernel == Kernel::Knn || points.rows() == 0) return;
-  const KdTree tree(points);
-  const Eigen::Index samples = std::min<Eigen::Index>(1000, points.rows());
-  std::vector<Neighbor> found;
+// From the probes' ball counts (default_radii.h: probe_rows), as the fit's typical count.
+void warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolution_radius, Kernel kernel,
+                    const detail::Report& report, std::vector<std::string>& warnings) {
+  if (kernel == Kernel::Knn || probe_ball_counts.empty()) return;
   double total = 0.0;
-  for (Eigen::Index k = 0; k < samples; ++k) {
-    tree.within_radius(points.row(k * points.rows() / samples).transpose(), convolution_radius, found);
-    total += static_cast<double>(found.size());
-  }
-  const double mean = total / static_cast<double>(samples);
+  for (const int count : probe_ball_counts) total += count;
+  const double mean = total / static_cast<double>(probe_ball_counts.size());
   if (mean < kFewestMeanNeighbours) {
     char text[320];
     std::snprintf(text, sizeof text,
@@ -154,18 +149,42 @@ void report_thresholds(const EstimateOptions& options, double threshold, Feature
 
 }  // namespace
 
-detail::CloudContext detail::cloud_context(const Points& input_points, const Points& sorted_points,
-                                           const EstimateOptions& options, const Report& report) {
+detail::CloudContext detail::cloud_context(const Radii& radii, const Eigen::Vector3d& centroid,
+                                           const std::vector<int>& probe_ball_counts, const EstimateOptions& options,
+                                           const Report& report) {
   CloudContext context;
-  context.radii = exact_radii(input_points, options, report);
-  const double R = context.radii.offset_radius, r = context.radii.convolution_radius;
+  context.radii = radii;
+  const double R = radii.offset_radius, r = radii.convolution_radius;
   report.say("R = %.6g, r = %.6g, kernel = %s%s", R, r, kernel_name(options.kernel),
              options.kernel == Kernel::Knn ? (", k = " + std::to_string(options.neighbor_count)).c_str() : "");
-  context.orientation_centre = input_points.colwise().mean().transpose();
-  // From the Morton-sorted cloud, as height_fit_curvature() would take it from the cloud it gets.
-  if (options.kernel != Kernel::Knn) context.typical_ball_count = typical_ball_count(sorted_points, r);
-  warn_if_sparse(sorted_points, r, options.kernel, report, context.warnings);
+  context.orientation_centre = centroid;
+  if (options.kernel != Kernel::Knn) context.typical_ball_count = median_ball_count(probe_ball_counts);
+  warn_if_sparse(probe_ball_counts, r, options.kernel, report, context.warnings);
   return context;
+}
+
+detail::CloudContext detail::cloud_context(const Points& input_points, const EstimateOptions& options, const Report& report) {
+  // One tree for the probes of the radii and of the ball counts (default_radii.h: probe_rows).
+  const KdTree tree(input_points);
+  const std::vector<Eigen::Index> probes = probe_rows(input_points.rows());
+  const Radii radii = exact_radii(options, report, [&] {
+    std::vector<double> distances;
+    std::vector<Neighbor> neighbors;
+    for (const Eigen::Index row : probes) {
+      tree.nearest(input_points.row(row).transpose(), kDefaultBallCount, neighbors);
+      distances.push_back(std::sqrt(neighbors.back().squared_distance));
+    }
+    return radii_from_probe_distances(std::move(distances));
+  });
+  std::vector<int> counts;
+  if (options.kernel != Kernel::Knn) {
+    std::vector<Neighbor> found;
+    for (const Eigen::Index row : probes) {
+      tree.within_radius(input_points.row(row).transpose(), radii.convolution_radius, found);
+      counts.push_back(static_cast<int>(found.size()));
+    }
+  }
+  return cloud_context(radii, input_points.colwise().mean().transpose(), counts, options, report);
 }
 
 // The pipeline on `points` in spatial order (points.row(rank[i]) = input row i); the estimates
@@ -348,13 +367,14 @@ void detail::check_points(const Eigen::Ref<const PointsNd>& points) {
                                     detail::number_text(points(i, k)) + ")");
 }
 
-detail::Radii detail::exact_radii(const Points& points, const EstimateOptions& options, const Report& report) {
+detail::Radii detail::exact_radii(const EstimateOptions& options, const Report& report,
+                                 const std::function<SuggestedRadii()>& suggest) {
   Radii radii;
   radii.convolution_radius = options.convolution_radius.value_or(0.0);
   radii.offset_radius = options.offset_radius.value_or(0.0);
   if (options.convolution_radius && options.offset_radius) return radii;
-  // From the input order, as `vcm segment` derives its μ: suggest_radii samples rows by stride.
-  const SuggestedRadii suggested = suggest_radii(points);
+  // From the input order, as `vcm segment` derives its μ: the probes are rows by stride.
+  const SuggestedRadii suggested = suggest();
   if (!options.convolution_radius) {
     radii.convolution_radius = suggested.convolution_radius;
     radii.convolution_origin = "B(p,r) holds ~50 points";
@@ -396,7 +416,7 @@ Estimates estimate(const Points& points, const EstimateOptions& options) {
       return detail::estimate_tiled(points, options);
     const detail::SpatialCopy sorted = detail::spatial_copy(points);
     const detail::Report report(options);
-    const detail::CloudContext context = detail::cloud_context(points, sorted.points, options, report);
+    const detail::CloudContext context = detail::cloud_context(points, options, report);
     Estimates result = detail::estimate_sorted(options, context, sorted.points, sorted.rank, report);
     detail::warn_if_mostly_features(result, report);
     return result;

@@ -6,7 +6,10 @@
 #include "pipeline/report.h"
 #include "vcm/pipeline/estimate.h"
 
+#include "vcm/estimate/default_radii.h"
+
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,9 +22,14 @@ struct Radii {
   std::string offset_origin = "given", convolution_origin = "given";
 };
 
-/// Given radii, or r from suggest_radii and R = min(r, the radius of ~50 samples) (2 r with
-/// --robust), each derivation reported. `points` in input order (suggest_radii samples by stride).
-[[nodiscard]] Radii exact_radii(const Points& points, const EstimateOptions& options, const Report& report);
+/// The samples a derived B(p, r) holds (default_radii.h).
+constexpr int kDefaultBallCount = 50;
+
+/// Given radii, or r from `suggest` (suggest_radii() of the cloud in input order, called only
+/// when a radius is to be derived) and R = min(r, the radius of ~50 samples) (2 r with --robust),
+/// each derivation reported.
+[[nodiscard]] Radii exact_radii(const EstimateOptions& options, const Report& report,
+                                const std::function<SuggestedRadii()>& suggest);
 
 /// What the exact 3D pipeline takes from the whole cloud rather than from the points it runs on,
 /// so that a tile's run (tiles.cpp) gives its own points the whole run's values.
@@ -32,10 +40,15 @@ struct CloudContext {
   std::vector<std::string> warnings;      //!< sparse balls
 };
 
-/// The radii (reported), the input's centroid, and from the Morton-sorted copy of the same cloud
-/// the typical ball count and the sparse-ball warning.
-[[nodiscard]] CloudContext cloud_context(const Points& input_points, const Points& sorted_points,
-                                         const EstimateOptions& options, const Report& report);
+/// The context from what a pass over the cloud gives: the radii, the centroid, and the number of
+/// samples within r of each probe (default_radii.h: probe_rows; empty with Kernel::Knn), whose
+/// median is the fit's typical ball count and whose mean below 15 gives the sparse-ball warning.
+[[nodiscard]] CloudContext cloud_context(const Radii& radii, const Eigen::Vector3d& centroid,
+                                         const std::vector<int>& probe_ball_counts, const EstimateOptions& options,
+                                         const Report& report);
+
+/// The same from the cloud in memory (input order), the radii reported.
+[[nodiscard]] CloudContext cloud_context(const Points& input_points, const EstimateOptions& options, const Report& report);
 
 /// A cloud in Morton order: points.row(rank[i]) is input row i.
 struct SpatialCopy {

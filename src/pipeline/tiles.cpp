@@ -209,7 +209,7 @@ Estimates checked_tiles(const Points& points, const std::vector<Tile>& tiles, co
   return arena.execute([&] {
     const detail::Report report(options);
     const detail::CloudContext context =
-        detail::cloud_context(points, detail::spatial_copy(points).points, options, report);
+        detail::cloud_context(points, options, report);
     double reach = 0.0;
     return run_tiles(points, tiles, options, context, tile_halo(points, options, context, reach), report, selected);
   });
@@ -236,7 +236,7 @@ std::vector<Tile> plan_tiles(const Points& points, const EstimateOptions& option
     silent_options.log = nullptr;
     silent_options.progress = nullptr;
     const detail::Report silent(silent_options);
-    const detail::CloudContext context = detail::cloud_context(points, detail::spatial_copy(points).points, options, silent);
+    const detail::CloudContext context = detail::cloud_context(points, options, silent);
     double reach = 0.0;
     return split_into_tiles(points, *options.tile_points, tile_halo(points, options, context, reach));
   });
@@ -248,7 +248,7 @@ void add_share_warnings(Estimates& estimates, const EstimateOptions& options) {
 
 Estimates detail::estimate_tiled(const Points& points, const EstimateOptions& options) {
   const Report report(options);
-  const CloudContext context = cloud_context(points, spatial_copy(points).points, options, report);
+  const CloudContext context = cloud_context(points, options, report);
   double reach = 0.0;
   const double halo = tile_halo(points, options, context, reach);
   const std::vector<Tile> tiles = split_into_tiles(points, *options.tile_points, halo);

@@ -3,6 +3,8 @@
 
 #include "vcm/types.h"
 
+#include <vector>
+
 namespace vcm {
 
 /// Radii suggested by suggest_radii().
@@ -24,5 +26,15 @@ struct SuggestedRadii {
 /// @throws std::invalid_argument if the cloud has fewer than 2 distinct points
 [[nodiscard]] SuggestedRadii suggest_radii(const Points& points, int neighbor_count = 50,
                                            double offset_factor = 10.0);
+
+/// The rows that suggest_radii() and typical_ball_count() probe: min(1000, #P) rows evenly
+/// spaced in input order, row k·#P/probes for k = 0, 1, ... (a cloud read in chunks takes the
+/// same rows, include/vcm/pipeline/estimate_file.h).
+[[nodiscard]] std::vector<Eigen::Index> probe_rows(Eigen::Index point_count);
+
+/// suggest_radii() from the probes' distances to their neighbor_count-th nearest sample: r is
+/// their median (their largest where the median is 0: many duplicates), R = offset_factor · r.
+/// @throws std::invalid_argument if every distance is 0 (all probed points coincide)
+[[nodiscard]] SuggestedRadii radii_from_probe_distances(std::vector<double> distances, double offset_factor = 10.0);
 
 }  // namespace vcm

@@ -59,9 +59,12 @@ struct HeightFit {
 /// @param[in] options             kernel, subsampling, threads
 /// @throws std::invalid_argument naming the parameter if sizes differ, r <= 0 (Ball, Hat),
 ///         k < 6 (Knn) or max_fit_points < 6
-/// The median number of samples in B(p, radius) over up to 1000 rows evenly spaced in `points`
-/// (deterministic; a function of the cloud's order).
+/// The median number of samples in B(p, radius) over the rows probe_rows() gives
+/// (default_radii.h: up to 1000 evenly spaced; deterministic, a function of the cloud's order).
 [[nodiscard]] int typical_ball_count(const Points& points, double radius);
+
+/// The median of the probes' ball counts, as typical_ball_count() takes it (0 for none).
+[[nodiscard]] int median_ball_count(std::vector<int> counts);
 
 [[nodiscard]] HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, double convolution_radius,
                                              const Curvature& fallback, const HeightFitOptions& options = {});
