@@ -8,12 +8,17 @@
 #include "memory_budget.h"
 #include "mpi_estimate.h"
 #include "output_paths.h"
+#include "vcm/errors.h"
+#include "vcm/io/read_point_chunks.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
+#include "vcm/pipeline/estimate_file.h"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -31,20 +36,104 @@ bool can_tile(const EstimateOptions& options, int dimension) {
   return dimension == 3 && options.method == VcmMethod::Exact && !options.robust_neighbors;
 }
 
+std::optional<std::uint64_t> memory_budget(const EstimateSettings& settings) {
+  return settings.max_memory.empty() ? std::nullopt : std::optional(parse_memory_size(settings.max_memory));
+}
+
 // --tile-points as --max-memory (or the available memory) decides, once the point count is known.
 void fit_memory(const EstimateSettings& settings, std::size_t point_count, EstimateOptions& options) {
   if (options.tile_points || !can_tile(options, settings.dimension)) return;
-  const std::optional<std::uint64_t> budget =
-      settings.max_memory.empty() ? std::nullopt : std::optional(parse_memory_size(settings.max_memory));
-  const MemoryPlan plan = plan_memory(point_count, budget);
+  const MemoryPlan plan = plan_memory(point_count, memory_budget(settings), false);
   if (!plan.report.empty()) std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
   options.tile_points = plan.tile_points;
 }
 
+// The worst bytes a run in memory takes per byte of input: 1,530 per point (memory_budget.h) over
+// the smallest record that holds one, a 6-byte XYZ line ("0 0 0\n").
+constexpr double kMostMemoryPerInputByte = 1530.0 / 6.0;
+
+// The out-of-core plan, when the cloud is streamed: --out-of-core, or a budget that neither the
+// whole cloud nor tiles in memory fit. Empty: in memory (fit_memory decides the tiles). A file
+// whose worst case fits is not even counted.
+std::optional<MemoryPlan> streaming_plan(const EstimateSettings& settings, const std::string& input,
+                                         const EstimateOptions& options) {
+  if (settings.dimension != 3 || !can_tile(options, settings.dimension)) return std::nullopt;
+  const std::optional<std::uint64_t> budget = memory_budget(settings);
+  if (!settings.out_of_core) {
+    if (settings.tile_points > 0) return std::nullopt;
+    std::error_code unknown;
+    const auto bytes = std::filesystem::file_size(input, unknown);
+    const std::optional<std::uint64_t> limit = budget ? budget : available_memory();
+    if (unknown || !limit || static_cast<double>(bytes) * kMostMemoryPerInputByte <= 0.9 * static_cast<double>(*limit))
+      return std::nullopt;
+  }
+  const std::optional<std::uint64_t> count = streamed_point_count(input);
+  if (!count) {
+    if (settings.out_of_core)
+      throw std::invalid_argument("--out-of-core reads binary PLY (vertices without list properties), LAS, XYZ/TXT and CSV; " +
+                                  input + " is read whole: convert it first, e.g. vcm estimate on a .ply copy");
+    return std::nullopt;
+  }
+  MemoryPlan plan = settings.out_of_core ? plan_out_of_core(*count, budget) : plan_memory(*count, budget, true);
+  if (plan.mode != MemoryPlan::Mode::OutOfCore) return std::nullopt;
+  if (settings.tile_points > 0) plan.tile_points = settings.tile_points;
+  return plan;
+}
+
+// Ctrl-C (SIGINT) and SIGTERM while the handler is installed: recorded, and the run stops at its
+// next check, removing its temporary files (a signal can only set a flag of this kind).
+volatile std::sig_atomic_t interrupt_signal = 0;
+extern "C" void record_interrupt(int signal_number) { interrupt_signal = signal_number; }
+
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    interrupt_signal = 0;
+    previous_interrupt_ = std::signal(SIGINT, record_interrupt);
+    previous_terminate_ = std::signal(SIGTERM, record_interrupt);
+  }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+  ~InterruptHandler() {
+    std::signal(SIGINT, previous_interrupt_);
+    std::signal(SIGTERM, previous_terminate_);
+  }
+  [[nodiscard]] static bool interrupted() { return interrupt_signal != 0; }
+
+ private:
+  void (*previous_interrupt_)(int);
+  void (*previous_terminate_)(int);
+};
+
+int run_out_of_core(const EstimateCommand& command, const MemoryPlan& plan, EstimateOptions options,
+                    std::chrono::steady_clock::time_point start) {
+  const EstimateSettings& settings = command.settings;
+  std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
+  options.tile_points = plan.tile_points;
+  const InterruptHandler handler;
+  FileEstimateOptions file_options;
+  file_options.temp_dir = settings.temp_dir;
+  file_options.chunk_points = plan.chunk_points;
+  file_options.buffer_bytes = plan.buffer_bytes;
+  file_options.write = {.ascii = settings.ascii};
+  file_options.interrupted = [] { return InterruptHandler::interrupted(); };
+  (void)estimate_file(command.input, command.output, options, file_options);
+  std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}
+
 int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   const EstimateSettings& settings = command.settings;
-  if (session.size() > 1) return estimate_across_processes(session, command.input, command.output, settings);
+  if (session.size() > 1) {
+    if (settings.out_of_core || !settings.temp_dir.empty())
+      throw std::invalid_argument("--out-of-core and --temp-dir do not run under mpirun (each process reads the whole "
+                                  "input there, docs/scale.md)");
+    return estimate_across_processes(session, command.input, command.output, settings);
+  }
   EstimateOptions options = library_options(settings);
+  if (settings.out_of_core && !can_tile(options, settings.dimension))
+    throw std::invalid_argument("--out-of-core is available with --method exact in 3D, without --robust");
   if (!settings.max_memory.empty()) {
     (void)parse_memory_size(settings.max_memory);  // a bad size is a usage error before the reading
     if (!can_tile(options, settings.dimension))
@@ -56,6 +145,8 @@ int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   check_cloud_output_path("--output", command.output);
   const auto start = std::chrono::steady_clock::now();
   const auto thread_limit = limit_threads(settings.threads);
+  if (const std::optional<MemoryPlan> plan = streaming_plan(settings, command.input, options))
+    return run_out_of_core(command, *plan, options, start);
   Eigen::MatrixXd table;
   std::vector<OutputColumn> columns;
   if (settings.dimension == 3) {

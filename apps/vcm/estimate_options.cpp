@@ -107,10 +107,17 @@ void add_tile_options(CLI::App& command, EstimateSettings& settings) {
                          "default: one piece, or tiles when it would not fit, see --max-memory)")
           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 40));
   command.add_option("--max-memory", settings.max_memory,
-                     "Peak memory budget, e.g. 4G or 800M: tiles as small as it needs (default: 90% of the available "
-                     "memory; the choice is printed). The cloud's coordinates and estimates stay in memory, about "
-                     "430 bytes a point")
+                     "Peak memory budget, e.g. 4G or 800M: tiles as small as it needs, and out of core (through "
+                     "--temp-dir) when the cloud's coordinates and estimates (about 430 bytes a point) do not fit "
+                     "either (default: 90% of the available memory; the choice is printed)")
       ->excludes(tile_points);
+  command.add_flag("--out-of-core", settings.out_of_core,
+                   "Stream the cloud through files in --temp-dir whatever its size: only a tile and a chunk in memory "
+                   "(binary PLY, LAS, XYZ/TXT, CSV input; --max-memory or --tile-points sizes the tiles)");
+  command.add_option("--temp-dir", settings.temp_dir,
+                     "Folder for the temporary files of an out-of-core run (default: the output's folder); removed at "
+                     "the end, on error and on Ctrl-C")
+      ->check(CLI::ExistingDirectory);
 }
 
 EstimateOptions library_options(const EstimateSettings& settings) {

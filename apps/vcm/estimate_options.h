@@ -36,6 +36,8 @@ struct EstimateSettings {
   int dimension = 3;                //!< --dimension D: read the first D coordinates
   std::uint64_t tile_points = 0;    //!< --tile-points N; 0 = in one piece (or as --max-memory decides)
   std::string max_memory;           //!< --max-memory SIZE; empty = against the available memory
+  bool out_of_core = false;         //!< --out-of-core: stream through --temp-dir whatever the size
+  std::string temp_dir;             //!< --temp-dir DIR; empty = the output's folder
 };
 
 /// Registers the INPUT positional and -o,--output, as every cloud-to-cloud subcommand takes them.
@@ -48,7 +50,7 @@ void add_estimate_options(CLI::App& command, EstimateSettings& settings);
 /// Registers --method, --samples, --seed and --dimension (`vcm estimate` only).
 void add_any_dimension_options(CLI::App& command, EstimateSettings& settings);
 
-/// Registers --tile-points and --max-memory (`vcm estimate` only).
+/// Registers --tile-points, --max-memory, --out-of-core and --temp-dir (`vcm estimate` only).
 void add_tile_options(CLI::App& command, EstimateSettings& settings);
 
 /// The library's options for `settings`, reporting on stderr: each log line as "[vcm] <line>",

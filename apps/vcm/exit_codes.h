@@ -22,7 +22,8 @@ struct Outcome {
 };
 
 /// Runs `step` and maps what it throws to the exit codes: std::invalid_argument 1, InputError 2,
-/// OutputError 3, any other exception 4 ("internal error: ...").
+/// OutputError 3, Interrupted 130 (128 + SIGINT, as a shell reports Ctrl-C), any other
+/// exception 4 ("internal error: ...").
 template <class Step>
 Outcome outcome_of(Step&& step) {
   try {
@@ -38,6 +39,8 @@ Outcome outcome_of(Step&& step) {
     return {2, error.what()};
   } catch (const OutputError& error) {
     return {3, error.what()};
+  } catch (const Interrupted&) {
+    return {130, "interrupted: no output written, temporary files removed"};
   } catch (const std::exception& error) {
     return {4, std::string("internal error: ") + error.what()};
   }

@@ -76,12 +76,47 @@ std::optional<std::uint64_t> available_memory() {
   return std::nullopt;
 }
 
-MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> budget) {
+namespace {
+
+// The out-of-core run's own buffers (estimate_file.h), besides the tile: the planning sample
+// (12 MiB) and the output's block, the chunks of the passes with their k-d tree (~120 bytes a
+// point), the bucket and merge buffers (buffer_bytes each).
+constexpr double kOutOfCoreFixedBytes = 24.0 * 1024 * 1024;
+constexpr double kChunkBytesPerPoint = 120.0;
+
+MemoryPlan out_of_core_plan(std::size_t point_count, double limit, const std::string& budget_text, bool given) {
+  MemoryPlan plan;
+  plan.mode = MemoryPlan::Mode::OutOfCore;
+  plan.chunk_points = static_cast<std::size_t>(std::clamp(limit / 1024.0, 16384.0, 1048576.0));
+  plan.buffer_bytes = static_cast<std::size_t>(std::min(limit / 16.0, 64.0 * 1024 * 1024));
+  const double fixed = kOutOfCoreFixedBytes + kChunkBytesPerPoint * static_cast<double>(plan.chunk_points) +
+                       2.0 * static_cast<double>(plan.buffer_bytes);
+  const double tile_points = (limit - fixed) / (kTileBytesPerPoint * kHaloAllowance);
+  if (!(tile_points >= static_cast<double>(kSmallestTile))) {
+    const double least = fixed + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
+    const std::string message = "out of core, tiles of at least " + std::to_string(kSmallestTile) + " points need about " +
+                                memory_text(least);
+    if (given) throw std::invalid_argument("--max-memory " + memory_text(limit) + " is too small: " + message);
+    plan.mode = MemoryPlan::Mode::InOnePiece;
+    plan.report = "memory: " + message + ", more than " + budget_text + "; running in one piece anyway";
+    return plan;
+  }
+  plan.tile_points = std::min(static_cast<std::size_t>(tile_points), std::max<std::size_t>(point_count, 1));
+  plan.report = "memory: " + std::to_string(point_count) + " points need about " +
+                memory_text(kWholeCloudBytesPerPoint * static_cast<double>(point_count)) +
+                " for their coordinates and estimates alone, more than " + budget_text +
+                ": out of core, tiles of at most " + std::to_string(*plan.tile_points) + " points";
+  return plan;
+}
+
+}  // namespace
+
+MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> budget, bool can_stream) {
   const bool given = budget.has_value();
   std::string source = "--max-memory";
   if (!given) {
     const std::optional<std::uint64_t> available = available_memory();
-    if (!available) return {std::nullopt, ""};
+    if (!available) return {};
     budget = static_cast<std::uint64_t>(kAvailableShare * static_cast<double>(*available));
     source = "90% of the available memory";
   }
@@ -89,22 +124,40 @@ MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> bud
   const auto limit = static_cast<double>(*budget);
   const double in_one_piece = (kWholeCloudBytesPerPoint + kTileBytesPerPoint) * count;
   const std::string budget_text = memory_text(limit) + " (" + source + ")";
-  if (in_one_piece <= limit)
-    return {std::nullopt, "memory: about " + memory_text(in_one_piece) + " in one piece, within " + budget_text};
-  const double whole_cloud = kWholeCloudBytesPerPoint * count;
-  const double for_tiles = limit - whole_cloud;
-  const double tile_points = for_tiles / (kTileBytesPerPoint * kHaloAllowance);
-  if (!(tile_points >= static_cast<double>(kSmallestTile))) {
-    const double least = whole_cloud + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
-    const std::string message = std::to_string(point_count) + " points need about " + memory_text(whole_cloud) +
-                                " for their coordinates and estimates, which stay in memory, plus tiles of at least " +
-                                std::to_string(kSmallestTile) + " points: about " + memory_text(least) + " in all";
-    if (given) throw std::invalid_argument("--max-memory " + memory_text(limit) + " is too small: " + message);
-    return {std::nullopt, "memory: " + message + ", more than " + budget_text + "; running in one piece anyway"};
+  MemoryPlan plan;
+  if (in_one_piece <= limit) {
+    plan.report = "memory: about " + memory_text(in_one_piece) + " in one piece, within " + budget_text;
+    return plan;
   }
-  const auto points = static_cast<std::size_t>(tile_points);
-  return {points, "memory: about " + memory_text(in_one_piece) + " in one piece, more than " + budget_text +
-                      ": tiles of at most " + std::to_string(points) + " points"};
+  const double whole_cloud = kWholeCloudBytesPerPoint * count;
+  const double tile_points = (limit - whole_cloud) / (kTileBytesPerPoint * kHaloAllowance);
+  if (tile_points >= static_cast<double>(kSmallestTile)) {
+    plan.mode = MemoryPlan::Mode::Tiles;
+    plan.tile_points = static_cast<std::size_t>(tile_points);
+    plan.report = "memory: about " + memory_text(in_one_piece) + " in one piece, more than " + budget_text +
+                  ": tiles of at most " + std::to_string(*plan.tile_points) + " points";
+    return plan;
+  }
+  if (can_stream) return out_of_core_plan(point_count, limit, budget_text, given);
+  const double least = whole_cloud + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
+  const std::string message = std::to_string(point_count) + " points need about " + memory_text(whole_cloud) +
+                              " for their coordinates and estimates, which stay in memory with this input format "
+                              "(out of core reads binary PLY, LAS, XYZ and CSV), plus tiles of at least " +
+                              std::to_string(kSmallestTile) + " points: about " + memory_text(least) + " in all";
+  if (given) throw std::invalid_argument("--max-memory " + memory_text(limit) + " is too small: " + message);
+  plan.report = "memory: " + message + ", more than " + budget_text + "; running in one piece anyway";
+  return plan;
+}
+
+MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget) {
+  const bool given = budget.has_value();
+  std::string source = "--max-memory";
+  if (!given) {
+    budget = static_cast<std::uint64_t>(kAvailableShare * static_cast<double>(available_memory().value_or(std::uint64_t{4} << 30)));
+    source = "90% of the available memory";
+  }
+  return out_of_core_plan(point_count, static_cast<double>(*budget), memory_text(static_cast<double>(*budget)) + " (" + source + ")",
+                          given);
 }
 
 }  // namespace vcm::cli

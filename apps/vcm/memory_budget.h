@@ -28,7 +28,11 @@ namespace vcm::cli {
 
 /// How to run within a budget.
 struct MemoryPlan {
-  std::optional<std::size_t> tile_points;  //!< empty: in one piece
+  enum class Mode { InOnePiece, Tiles, OutOfCore };
+  Mode mode = Mode::InOnePiece;
+  std::optional<std::size_t> tile_points;  //!< Tiles, OutOfCore: the most points a tile owns
+  std::size_t chunk_points = 0;            //!< OutOfCore: points per chunk of its passes
+  std::size_t buffer_bytes = 0;            //!< OutOfCore: its bucket and merge buffers, each
   std::string report;                      //!< the line the CLI prints: the choice and why
 };
 
@@ -36,8 +40,14 @@ struct MemoryPlan {
 /// available memory less 10%, and in one piece when that cannot be read). The model, measured
 /// on bench/bench_tiles.sh's runs: the whole cloud's points, estimates and output table take
 /// about 430 B per point while the output is written; a tile's working set about 1,100 B per
-/// point it processes, its halo adding up to half as many again. Throws std::invalid_argument
-/// naming --max-memory when a given budget cannot hold the whole cloud's part.
-[[nodiscard]] MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> budget);
+/// point it processes, its halo adding up to half as many again. In one piece when it fits;
+/// else tiles in memory when the whole cloud's part leaves room for tiles of 10,000 points; else,
+/// where the input can be streamed (`can_stream`), out of core (estimate_file.h: only a tile,
+/// a chunk and the buffers in memory). Throws std::invalid_argument naming --max-memory when a
+/// given budget holds none of these.
+[[nodiscard]] MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> budget, bool can_stream);
+
+/// The out-of-core plan for the budget (--out-of-core asks for it whatever the cloud's size).
+[[nodiscard]] MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget);
 
 }  // namespace vcm::cli

@@ -20,6 +20,12 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped because its caller asked (Ctrl-C): nothing was written, nothing is left behind.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // A bad parameter value (R <= 0, fewer than 4 points, ...) is std::invalid_argument whose message
 // names the parameter. Exit code 1.
 

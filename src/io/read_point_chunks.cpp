@@ -140,12 +140,25 @@ std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows,
   return read_whole(path, whole);
 }
 
-bool streams_format(const std::string& path) {
+std::optional<std::uint64_t> streamed_point_count(const std::string& path) {
   const detail::InputFormat format = detail::input_format(path);
-  if (format == detail::InputFormat::Off || format == detail::InputFormat::Pcd) return false;
-  if (format != detail::InputFormat::Ply) return true;
-  const MappedFile mapped(path);
-  return detail::ply_vertex_records(path, mapped.view()).has_value();
+  if (format == detail::InputFormat::Off || format == detail::InputFormat::Pcd) return std::nullopt;
+  MappedFile mapped(path);
+  if (format == detail::InputFormat::Las) return detail::read_las_header(path, mapped.view()).point_count;
+  if (format == detail::InputFormat::Ply) {
+    const auto records = detail::ply_vertex_records(path, mapped.view());
+    return records ? std::optional(records->count) : std::nullopt;
+  }
+  // A line per point at most, the last one perhaps without its '\n'.
+  constexpr std::size_t kStep = std::size_t{64} << 20;
+  const std::string_view text = mapped.view();
+  std::uint64_t lines = 1;
+  for (std::size_t begin = 0; begin < text.size(); begin += kStep) {
+    const std::string_view part = text.substr(begin, kStep);
+    lines += static_cast<std::uint64_t>(std::count(part.begin(), part.end(), '\n'));
+    mapped.release_before(begin + part.size());
+  }
+  return lines;
 }
 
 }  // namespace vcm

@@ -69,9 +69,12 @@ void warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolutio
 void detail::warn_if_mostly_features(Estimates& estimates, const Report& report) {
   const auto count = static_cast<double>(estimates.edge.size());
   if (count == 0.0) return;
-  std::vector<std::string>& warnings = estimates.warnings;
-  const double edge_share = estimates.edge.cast<double>().sum() / count;
-  const double boundary_share = estimates.boundary.cast<double>().sum() / count;
+  warn_if_mostly_features(estimates.edge.cast<double>().sum() / count, estimates.boundary.cast<double>().sum() / count,
+                          estimates.warnings, report);
+}
+
+void detail::warn_if_mostly_features(double edge_share, double boundary_share, std::vector<std::string>& warnings,
+                                     const Report& report) {
   char text[320];
   if (edge_share > 0.5) {
     std::snprintf(text, sizeof text,

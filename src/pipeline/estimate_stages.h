@@ -64,6 +64,14 @@ struct SpatialCopy {
 /// The warnings when most points are edges or open border (radii that do not fit the cloud).
 void warn_if_mostly_features(Estimates& estimates, const Report& report);
 
+/// The same from the shares of edge and open-border points (0 to 1), the warnings appended.
+void warn_if_mostly_features(double edge_share, double boundary_share, std::vector<std::string>& warnings,
+                             const Report& report);
+
+/// A tile's points (owned rows first, then the halo) made a cloud the pipeline accepts: fewer
+/// than 4 get far-away companions, beyond the halo, whose estimates are dropped.
+void pad_small_tile(Points& points, Eigen::Index own_count, double halo);
+
 /// estimate() with options.tile_points below the point count (tiles.cpp).
 [[nodiscard]] Estimates estimate_tiled(const Points& points, const EstimateOptions& options);
 

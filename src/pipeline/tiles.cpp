@@ -62,23 +62,14 @@ void check_partition(const std::vector<Tile>& tiles, Eigen::Index count) {
     throw std::invalid_argument("tiles: row " + std::to_string(missing - owned.begin()) + " is owned by no tile");
 }
 
-// The tile's points, owned rows first. The pipeline needs 4 points: a smaller tile (isolated
-// points) gets far-away companions, beyond its halo, whose estimates are dropped.
+// The tile's points, owned rows first.
 Points tile_points(const Points& points, const Tile& tile, double halo) {
-  const std::size_t own_count = tile.owned.size() + tile.halo.size();
-  const std::size_t count = std::max<std::size_t>(own_count, 4);
-  Points result(static_cast<Eigen::Index>(count), 3);
+  const auto own_count = static_cast<Eigen::Index>(tile.owned.size() + tile.halo.size());
+  Points result(own_count, 3);
   Eigen::Index k = 0;
   for (const std::uint32_t row : tile.owned) result.row(k++) = points.row(row);
   for (const std::uint32_t row : tile.halo) result.row(k++) = points.row(row);
-  if (own_count < 4) {
-    const Eigen::RowVector3d lo = result.topRows(k).colwise().minCoeff(), hi = result.topRows(k).colwise().maxCoeff();
-    const double away = 4.0 * ((hi - lo).norm() + halo) + 1.0;
-    for (int axis = 0; k < static_cast<Eigen::Index>(count); ++k, ++axis) {
-      result.row(k) = hi;
-      result(k, axis % 3) += away * (1 + axis / 3);
-    }
-  }
+  detail::pad_small_tile(result, own_count, halo);
   return result;
 }
 
@@ -240,6 +231,17 @@ std::vector<Tile> plan_tiles(const Points& points, const EstimateOptions& option
     double reach = 0.0;
     return split_into_tiles(points, *options.tile_points, tile_halo(points, options, context, reach));
   });
+}
+
+void detail::pad_small_tile(Points& points, Eigen::Index own_count, double halo) {
+  if (own_count >= 4) return;
+  points.conservativeResize(4, 3);
+  const Eigen::RowVector3d lo = points.topRows(own_count).colwise().minCoeff(), hi = points.topRows(own_count).colwise().maxCoeff();
+  const double away = 4.0 * ((hi - lo).norm() + halo) + 1.0;
+  for (Eigen::Index k = own_count, axis = 0; k < 4; ++k, ++axis) {
+    points.row(k) = hi;
+    points(k, axis % 3) += away * static_cast<double>(1 + axis / 3);
+  }
 }
 
 void add_share_warnings(Estimates& estimates, const EstimateOptions& options) {

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace vcm {
@@ -34,9 +35,11 @@ using PointChunkConsumer = std::function<void(const Points& chunk)>;
 /// @throws std::invalid_argument for chunk_rows 0
 std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows, const PointChunkConsumer& consume);
 
-/// Whether read_point_chunks() streams this path's format (binary PLY with fixed-size vertices,
-/// LAS, XYZ/TXT, CSV) rather than reading the file whole first.
-/// @throws vcm::InputError as read_point_cloud() does for the path and the PLY header
-[[nodiscard]] bool streams_format(const std::string& path);
+/// For a format that read_point_chunks() streams (binary PLY with fixed-size vertices, LAS,
+/// XYZ/TXT, CSV), a bound on its point count read cheaply: the header's count (PLY, LAS), the
+/// number of lines (XYZ, CSV: one pass over the file, no parsing). Empty for the formats it reads
+/// whole (ASCII PLY, PCD, OFF).
+/// @throws vcm::InputError as read_point_cloud() does for the path and the header
+[[nodiscard]] std::optional<std::uint64_t> streamed_point_count(const std::string& path);
 
 }  // namespace vcm
