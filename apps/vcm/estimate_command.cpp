@@ -76,7 +76,11 @@ std::optional<MemoryPlan> streaming_plan(const EstimateSettings& settings, const
   }
   MemoryPlan plan = settings.out_of_core ? plan_out_of_core(*count, budget) : plan_memory(*count, budget, true);
   if (plan.mode != MemoryPlan::Mode::OutOfCore) return std::nullopt;
-  if (settings.tile_points > 0) plan.tile_points = settings.tile_points;
+  if (settings.tile_points > 0) {
+    plan.tile_points = settings.tile_points;
+    plan.report = "memory: out of core (--out-of-core), tiles of at most " + std::to_string(settings.tile_points) +
+                  " points (--tile-points), chunks of " + std::to_string(plan.chunk_points);
+  }
   return plan;
 }
 

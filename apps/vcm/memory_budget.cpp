@@ -83,17 +83,23 @@ namespace {
 // point), the bucket and merge buffers (buffer_bytes each).
 constexpr double kOutOfCoreFixedBytes = 24.0 * 1024 * 1024;
 constexpr double kChunkBytesPerPoint = 120.0;
+// A tile's working set out of core, per point processed: its cells, convolved matrices, k-d
+// trees, estimates and output rows, without the whole cloud's arrays beside them. Measured on
+// 1M noisy icosahedron points (docs/benchmarks.md, "Out of core"): 104 MiB peak with tiles of
+// 129k points (183k processed), 317 MiB with 500k (585k processed), ~500 B a point; rounded up.
+constexpr double kOutOfCoreTileBytesPerPoint = 600.0;
 
-MemoryPlan out_of_core_plan(std::size_t point_count, double limit, const std::string& budget_text, bool given) {
+MemoryPlan out_of_core_plan(std::size_t point_count, double limit, const std::string& budget_text, bool given,
+                            bool asked) {
   MemoryPlan plan;
   plan.mode = MemoryPlan::Mode::OutOfCore;
   plan.chunk_points = static_cast<std::size_t>(std::clamp(limit / 1024.0, 16384.0, 1048576.0));
   plan.buffer_bytes = static_cast<std::size_t>(std::min(limit / 16.0, 64.0 * 1024 * 1024));
   const double fixed = kOutOfCoreFixedBytes + kChunkBytesPerPoint * static_cast<double>(plan.chunk_points) +
                        2.0 * static_cast<double>(plan.buffer_bytes);
-  const double tile_points = (limit - fixed) / (kTileBytesPerPoint * kHaloAllowance);
+  const double tile_points = (limit - fixed) / (kOutOfCoreTileBytesPerPoint * kHaloAllowance);
   if (!(tile_points >= static_cast<double>(kSmallestTile))) {
-    const double least = fixed + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
+    const double least = fixed + kOutOfCoreTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
     const std::string message = "out of core, tiles of at least " + std::to_string(kSmallestTile) + " points need about " +
                                 memory_text(least);
     if (given) throw std::invalid_argument("--max-memory " + memory_text(limit) + " is too small: " + message);
@@ -102,10 +108,12 @@ MemoryPlan out_of_core_plan(std::size_t point_count, double limit, const std::st
     return plan;
   }
   plan.tile_points = std::min(static_cast<std::size_t>(tile_points), std::max<std::size_t>(point_count, 1));
-  plan.report = "memory: " + std::to_string(point_count) + " points need about " +
-                memory_text(kWholeCloudBytesPerPoint * static_cast<double>(point_count)) +
-                " for their coordinates and estimates alone, more than " + budget_text +
-                ": out of core, tiles of at most " + std::to_string(*plan.tile_points) + " points";
+  const std::string why = asked ? "--out-of-core" : std::to_string(point_count) + " points need about " +
+                                                        memory_text(kWholeCloudBytesPerPoint * static_cast<double>(point_count)) +
+                                                        " for their coordinates and estimates alone, more than " + budget_text;
+  plan.report = "memory: " + why + ": out of core within " + (asked ? budget_text : std::string("it")) +
+                ", tiles of at most " + std::to_string(*plan.tile_points) + " points, chunks of " +
+                std::to_string(plan.chunk_points);
   return plan;
 }
 
@@ -138,7 +146,7 @@ MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> bud
                   ": tiles of at most " + std::to_string(*plan.tile_points) + " points";
     return plan;
   }
-  if (can_stream) return out_of_core_plan(point_count, limit, budget_text, given);
+  if (can_stream) return out_of_core_plan(point_count, limit, budget_text, given, false);
   const double least = whole_cloud + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
   const std::string message = std::to_string(point_count) + " points need about " + memory_text(whole_cloud) +
                               " for their coordinates and estimates, which stay in memory with this input format "
@@ -157,7 +165,7 @@ MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t
     source = "90% of the available memory";
   }
   return out_of_core_plan(point_count, static_cast<double>(*budget), memory_text(static_cast<double>(*budget)) + " (" + source + ")",
-                          given);
+                          given, true);
 }
 
 }  // namespace vcm::cli

@@ -394,6 +394,8 @@ void PointCloudWriter::commit() {
   state.output.commit();
 }
 
+void check_output_format(const std::string& path) { (void)output_format(path); }
+
 void write_point_cloud(const std::string& path, const std::vector<OutputColumn>& columns,
                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                        const WriteOptions& options) {

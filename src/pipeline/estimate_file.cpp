@@ -574,6 +574,7 @@ class FileRun {
 FileEstimateSummary estimate_file(const std::string& input, const std::string& output, const EstimateOptions& options,
                                   const FileEstimateOptions& file_options) {
   check_options(options);
+  check_output_format(output);
   if (file_options.chunk_points == 0) throw std::invalid_argument("estimate_file: chunk_points must be >= 1, got 0");
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   return arena.execute([&] { return FileRun(input, output, options, file_options).run(); });

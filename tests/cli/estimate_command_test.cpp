@@ -388,6 +388,25 @@ TEST_F(EstimateCommand, NormalsOnlyWritesTheCoreFieldsOfTheFullRun) {
 
 // --tile-points: the same estimates as one piece (tests/pipeline/tiles_test.cpp has the cases),
 // the tile count and halo on stderr, and the options a tiled run cannot take refused.
+namespace {
+
+// Two outputs for the same sphere: the same rows in input order, every column within 1e-9 of its
+// scale. A sphere's d1, d2 are undetermined (k1 = k2) and it has no crease for e3: not compared.
+void expect_same_sphere_estimates(const std::string& whole, const std::string& other) {
+  const vcm::PointCloud a = vcm::read_point_cloud(whole), b = vcm::read_point_cloud(other);
+  ASSERT_EQ(a.extra_names, b.extra_names);
+  ASSERT_EQ(a.extra_values.rows(), b.extra_values.rows());
+  EXPECT_EQ(a.positions, b.positions);  // input order
+  for (Eigen::Index column = 0; column < a.extra_values.cols(); ++column) {
+    const std::string& name = a.extra_names[static_cast<std::size_t>(column)];
+    if (name.starts_with("d1") || name.starts_with("d2") || name == "ex" || name == "ey" || name == "ez") continue;
+    const double scale = std::max(a.extra_values.col(column).cwiseAbs().maxCoeff(), 1e-300);
+    EXPECT_LE((a.extra_values.col(column) - b.extra_values.col(column)).cwiseAbs().maxCoeff(), 1e-9 * scale) << name;
+  }
+}
+
+}  // namespace
+
 TEST_F(EstimateCommand, TilePointsGivesTheInCoreEstimatesAndSaysSo) {
   const std::string input = sphere_xyz(6000);
   const std::string whole = (folder_ / "whole.csv").string(), tiled = (folder_ / "tiled.csv").string();
@@ -397,17 +416,7 @@ TEST_F(EstimateCommand, TilePointsGivesTheInCoreEstimatesAndSaysSo) {
   ASSERT_EQ(in_tiles.exit_code, 0) << in_tiles.output;
   EXPECT_NE(in_tiles.output.find(" tiles, halo "), std::string::npos) << in_tiles.output;
   EXPECT_EQ(in_core.output.find(" tiles, halo "), std::string::npos) << in_core.output;
-  const vcm::PointCloud a = vcm::read_point_cloud(whole), b = vcm::read_point_cloud(tiled);
-  ASSERT_EQ(a.extra_names, b.extra_names);
-  ASSERT_EQ(a.extra_values.rows(), b.extra_values.rows());
-  EXPECT_EQ(a.positions, b.positions);  // input order
-  for (Eigen::Index column = 0; column < a.extra_values.cols(); ++column) {
-    // A sphere's d1, d2 are undetermined (k1 = k2) and it has no crease for e3: not compared.
-    const std::string& name = a.extra_names[static_cast<std::size_t>(column)];
-    if (name.starts_with("d1") || name.starts_with("d2") || name == "ex" || name == "ey" || name == "ez") continue;
-    const double scale = std::max(a.extra_values.col(column).cwiseAbs().maxCoeff(), 1e-300);
-    EXPECT_LE((a.extra_values.col(column) - b.extra_values.col(column)).cwiseAbs().maxCoeff(), 1e-9 * scale) << name;
-  }
+  expect_same_sphere_estimates(whole, tiled);
   const RunResult refused = run_vcm("estimate " + input + " -o " + tiled + " --tile-points 1000 --robust 10");
   EXPECT_EQ(refused.exit_code, 1) << refused.output;
   EXPECT_NE(refused.output.find("--tile-points is available with --method exact in 3D"), std::string::npos) << refused.output;
@@ -446,11 +455,69 @@ TEST_F(EstimateCommand, MaxMemoryTilesTheCloudToFitTheBudget) {
 
   const RunResult too_small = run_vcm("estimate " + input + " -o " + output + " --max-memory 20M");
   EXPECT_EQ(too_small.exit_code, 1) << too_small.output;
-  EXPECT_NE(too_small.output.find("--max-memory 20 MiB is too small: 150000 points need about"), std::string::npos)
+  EXPECT_NE(too_small.output.find("--max-memory 20 MiB is too small: out of core, tiles of at least 10000 points need about"),
+            std::string::npos)
       << too_small.output;
   const RunResult not_a_size = run_vcm("estimate " + input + " -o " + output + " --max-memory 12X");
   EXPECT_EQ(not_a_size.exit_code, 1) << not_a_size.output;
   EXPECT_NE(not_a_size.output.find("--max-memory: expected a size such as 96M"), std::string::npos) << not_a_size.output;
   const RunResult robust = run_vcm("estimate " + input + " -o " + output + " --max-memory 1G --robust 10");
   EXPECT_EQ(robust.exit_code, 1) << robust.output;
+}
+
+// --out-of-core: the cloud streamed through files in --temp-dir gives the in-core estimates, says
+// its tiles and halo, and leaves no temporary file; for an input read whole it is a usage error.
+TEST_F(EstimateCommand, OutOfCoreGivesTheInCoreEstimatesAndLeavesNothing) {
+  const std::string input = sphere_xyz(6000);
+  const std::string whole = (folder_ / "whole.ply").string(), streamed = (folder_ / "streamed.ply").string();
+  fs::create_directory(folder_ / "scratch");
+  const RunResult in_core = run_vcm("estimate " + input + " -o " + whole);
+  ASSERT_EQ(in_core.exit_code, 0) << in_core.output;
+  const RunResult out_of_core =
+      run_vcm("estimate " + input + " -o " + streamed + " --out-of-core --tile-points 1000 --temp-dir " + (folder_ / "scratch").string());
+  ASSERT_EQ(out_of_core.exit_code, 0) << out_of_core.output;
+  EXPECT_NE(out_of_core.output.find("out of core (--out-of-core), tiles of at most 1000 points"), std::string::npos) << out_of_core.output;
+  EXPECT_NE(out_of_core.output.find(" tiles, halo "), std::string::npos) << out_of_core.output;
+  expect_same_sphere_estimates(whole, streamed);
+  EXPECT_TRUE(fs::is_empty(folder_ / "scratch"));
+  EXPECT_TRUE(folder_has_only({"sphere.xyz", "whole.ply", "streamed.ply", "scratch"}));
+
+  const std::string off = write_file("cloud.off", "OFF\n4 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
+  const RunResult whole_read = run_vcm("estimate " + off + " -o " + streamed + " --out-of-core");
+  EXPECT_EQ(whole_read.exit_code, 1) << whole_read.output;
+  EXPECT_NE(whole_read.output.find("--out-of-core reads binary PLY"), std::string::npos) << whole_read.output;
+  const RunResult knn = run_vcm("estimate " + input + " -o " + streamed + " --out-of-core --kernel knn");
+  EXPECT_EQ(knn.exit_code, 1) << knn.output;
+  const RunResult no_folder = run_vcm("estimate " + input + " -o " + streamed + " --out-of-core --temp-dir " + (folder_ / "none").string());
+  EXPECT_EQ(no_folder.exit_code, 1) << no_folder.output;
+}
+
+// --max-memory below what the whole cloud's coordinates and estimates need goes out of core, and
+// the peak stays within SIZE + 64 MiB (outside AddressSanitizer, as above).
+TEST_F(EstimateCommand, MaxMemoryGoesOutOfCoreWhenTheCloudDoesNotFit) {
+  if (!fs::exists("/usr/bin/time")) GTEST_SKIP() << "/usr/bin/time (Debian package time) is not installed";
+  const std::string input = sphere_xyz(250000);
+  const std::string output = (folder_ / "out.ply").string();
+  const RunResult run =
+      run_vcm("estimate " + input + " -o " + output + " --max-memory 96M --normals-only", "/usr/bin/time -f 'peak_kb %M' ");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("more than 96 MiB (--max-memory): out of core"), std::string::npos) << run.output;
+  const std::size_t at = run.output.rfind("peak_kb ");
+  ASSERT_NE(at, std::string::npos) << run.output;
+  const double peak_mib = std::stod(run.output.substr(at + 8)) / 1024.0;
+  if (!kAddressSanitizer) EXPECT_LE(peak_mib, 96.0 + 64.0) << run.output;
+  std::printf("[ memory   ] 250k points out of core, --max-memory 96M: peak %.0f MiB\n", peak_mib);
+  EXPECT_EQ(vcm::read_point_cloud(output).positions, vcm::read_point_cloud(input).positions);  // input order
+  EXPECT_TRUE(folder_has_only({"sphere.xyz", "out.ply"}));
+}
+
+// SIGTERM (as Ctrl-C's SIGINT) during an out-of-core run: exit 130, no output, no temporary file.
+TEST_F(EstimateCommand, InterruptedOutOfCoreRunLeavesNothing) {
+  const std::string input = sphere_xyz(100000);
+  const std::string output = (folder_ / "out.ply").string();
+  const RunResult run = run_vcm("estimate " + input + " -o " + output +
+                                " --out-of-core --tile-points 20000 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?; true ");
+  EXPECT_NE(run.output.find("exit=130"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("interrupted: no output written, temporary files removed"), std::string::npos) << run.output;
+  EXPECT_TRUE(folder_has_only({"sphere.xyz"}));
 }

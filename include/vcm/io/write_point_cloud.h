@@ -64,6 +64,10 @@ void write_point_cloud(const std::string& path, const std::vector<OutputColumn>&
                        const Eigen::Ref<const Eigen::MatrixXd>& values,
                        const WriteOptions& options = {});
 
+/// Throws the vcm::OutputError of write_point_cloud() for a path whose extension it does not
+/// write (before a long computation whose output would be refused).
+void check_output_format(const std::string& path);
+
 /// The smallest and largest x, y, z of the rows a .las output will hold.
 struct XyzBounds {
   Eigen::Vector3d low, high;
