@@ -152,7 +152,7 @@ std::optional<std::uint64_t> streamed_point_count(const std::string& path) {
   // A line per point at most, the last one perhaps without its '\n'.
   constexpr std::size_t kStep = std::size_t{64} << 20;
   const std::string_view text = mapped.view();
-  std::uint64_t lines = 1;
+  std::uint64_t lines = !text.empty() && text.back() != '\n' ? 1 : 0;
   for (std::size_t begin = 0; begin < text.size(); begin += kStep) {
     const std::string_view part = text.substr(begin, kStep);
     lines += static_cast<std::uint64_t>(std::count(part.begin(), part.end(), '\n'));
