@@ -171,6 +171,42 @@ py::dict estimate(const py::handle& points_object, const PythonOptions& argument
   return result_dict(vcm::estimate_columns(estimates), std::move(table), estimates);
 }
 
+struct PythonFileOptions {
+  std::optional<std::string> temp_dir;
+  std::size_t chunk_points = std::size_t{1} << 20;
+  bool ascii = false;
+};
+
+// A tile size when none is given: about 1.8 GB of working set (docs/scale.md, "Out of core").
+constexpr std::size_t kDefaultFileTilePoints = 2'000'000;
+
+py::dict estimate_file(const std::string& input, const std::string& output, PythonOptions arguments, const PythonFileOptions& file) {
+  if (!arguments.tile_points) arguments.tile_points = kDefaultFileTilePoints;
+  const vcm::EstimateOptions options = arguments.library_options();
+  vcm::FileEstimateOptions file_options;
+  file_options.temp_dir = file.temp_dir.value_or("");
+  file_options.chunk_points = file.chunk_points;
+  file_options.write = {.ascii = file.ascii};
+  // Ctrl-C between chunks and tiles too: the pending KeyboardInterrupt is raised once the run has
+  // removed its temporary folder.
+  file_options.interrupted = [] {
+    const py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) throw PythonErrorPending{};
+    return false;
+  };
+  const vcm::FileEstimateSummary summary = without_gil([&] { return vcm::estimate_file(input, output, options, file_options); });
+  warn(summary.warnings);
+  py::dict result;
+  result["point_count"] = summary.point_count;
+  result["tile_count"] = summary.tile_count;
+  result["halo"] = summary.halo;
+  result["processed_per_owned"] = summary.processed_per_owned;
+  result["offset_radius"] = summary.offset_radius;
+  result["convolution_radius"] = summary.convolution_radius;
+  result["warnings"] = summary.warnings;
+  return result;
+}
+
 struct PythonPatchOptions {
   std::optional<double> rips_radius;
   std::optional<int> knn_graph;
@@ -284,7 +320,8 @@ option (non-positive radius, unknown kernel, ...); KeyboardInterrupt on Ctrl-C.
 
 PYBIND11_MODULE(vcm, module) {
   module.doc() = "vcm: normals, curvatures, sharp edges and corners of point clouds with the Voronoi covariance "
-                 "measure (Merigot, Ovsjanikov, Guibas 2011). vcm.estimate, vcm.segment, vcm.read, vcm.write.";
+                 "measure (Merigot, Ovsjanikov, Guibas 2011). vcm.estimate, vcm.estimate_file, vcm.segment, vcm.read, "
+                 "vcm.write.";
   module.attr("__version__") = VCM_VERSION;
   py::register_exception<vcm::InputError>(module, "InputError", PyExc_ValueError);
   py::register_exception<vcm::OutputError>(module, "OutputError", PyExc_OSError);
@@ -305,6 +342,45 @@ PYBIND11_MODULE(vcm, module) {
       "threshold"_a = py::none(), "edges_only"_a = false, "normals_only"_a = false, "raw_vcm"_a = false,
       "method"_a = "exact", "samples"_a = py::none(), "seed"_a = 1, "threads"_a = 0, "progress"_a = py::none(),
       "verbose"_a = false, "tile_points"_a = py::none());
+
+  module.def(
+      "estimate_file",
+      [](const std::string& input, const std::string& output, std::optional<double> offset_radius,
+         std::optional<double> convolution_radius, std::string kernel, std::string curvature, double min_angle,
+         std::optional<double> threshold, bool edges_only, bool normals_only, bool raw_vcm, int threads,
+         const py::object& progress, bool verbose, std::optional<std::size_t> tile_points, std::optional<std::string> temp_dir,
+         std::size_t chunk_points, bool ascii) {
+        PythonOptions options;
+        options.offset_radius = offset_radius;
+        options.convolution_radius = convolution_radius;
+        options.kernel = kernel;
+        options.curvature = curvature;
+        options.min_angle = min_angle;
+        options.threshold = threshold;
+        options.edges_only = edges_only;
+        options.normals_only = normals_only;
+        options.raw_vcm = raw_vcm;
+        options.threads = threads;
+        options.progress = progress;
+        options.verbose = verbose;
+        options.tile_points = tile_points;
+        return estimate_file(input, output, options, {temp_dir, chunk_points, ascii});
+      },
+      R"doc(vcm.estimate from a file to a file, out of core, as `vcm estimate --out-of-core`.
+
+The input (binary PLY, LAS, XYZ/TXT or CSV are streamed; ASCII PLY, PCD and OFF read whole) is
+parsed into a temporary folder (temp_dir, default the output's folder), cut into tiles of at most
+tile_points points (default 2,000,000: about 1.8 GB of working set) with exact halos, each tile
+estimated alone, and the rows merged in input order into output (.ply, .csv, .pcd or .las), which
+is written whole or not at all; the temporary folder is removed in every case, Ctrl-C included.
+The estimates are vcm.estimate's up to summation order. kernel "knn" is not available here.
+
+Returns a dict: "point_count", "tile_count", "halo" (its width), "processed_per_owned" (points
+processed per point owned), "offset_radius", "convolution_radius", "warnings".)doc",
+      "input"_a, "output"_a, "offset_radius"_a = py::none(), "convolution_radius"_a = py::none(), py::kw_only(),
+      "kernel"_a = "ball", "curvature"_a = "auto", "min_angle"_a = 30.0, "threshold"_a = py::none(), "edges_only"_a = false,
+      "normals_only"_a = false, "raw_vcm"_a = false, "threads"_a = 0, "progress"_a = py::none(), "verbose"_a = false,
+      "tile_points"_a = py::none(), "temp_dir"_a = py::none(), "chunk_points"_a = std::size_t{1} << 20, "ascii"_a = false);
 
   module.def(
       "segment",

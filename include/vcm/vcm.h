@@ -11,9 +11,11 @@
 
 #include "vcm/errors.h"
 #include "vcm/io/point_cloud.h"
+#include "vcm/io/read_point_chunks.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
+#include "vcm/pipeline/estimate_file.h"
 #include "vcm/pipeline/segment_cloud.h"
 #include "vcm/pipeline/tiles.h"
 #include "vcm/render/png.h"

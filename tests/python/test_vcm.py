@@ -233,6 +233,21 @@ def test_ctrl_c_interrupts_a_long_run():
     assert time.monotonic() - start < 5.0  # the whole run takes several times longer
 
 
+def test_estimate_file_equals_the_cli_out_of_core_and_leaves_nothing(tmp_path):
+    summary = vcm.estimate_file(str(FANDISK), str(tmp_path / "module.ply"), tile_points=4000, chunk_points=5000)
+    assert summary["point_count"] == len(np.loadtxt(FANDISK)) and summary["tile_count"] >= 2
+    code, stderr = run_cli("estimate", FANDISK, "-o", tmp_path / "cli.ply", "--out-of-core", "--tile-points", 4000)
+    assert code == 0, stderr
+    # The CLI's chunks are of its own size; the tiles, and so the bytes, are the same.
+    assert (tmp_path / "module.ply").read_bytes() == (tmp_path / "cli.ply").read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cli.ply", "module.ply"]
+    with pytest.raises(ValueError, match="knn"):
+        vcm.estimate_file(str(FANDISK), str(tmp_path / "knn.ply"), kernel="knn")
+    with pytest.raises(vcm.InputError, match="missing.ply"):
+        vcm.estimate_file(str(tmp_path / "missing.ply"), str(tmp_path / "out.ply"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cli.ply", "module.ply"]
+
+
 def test_help_shows_the_docstring():
     assert "offset_radius" in vcm.estimate.__doc__ and "ValueError" in vcm.estimate.__doc__
     assert vcm.__version__.count(".") == 2
