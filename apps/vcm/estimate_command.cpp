@@ -5,6 +5,7 @@
 #include "estimate_command.h"
 
 #include "estimate_options.h"
+#include "interrupt_handler.h"
 #include "memory_budget.h"
 #include "mpi_estimate.h"
 #include "output_paths.h"
@@ -16,7 +17,6 @@
 #include "vcm/pipeline/estimate_file.h"
 
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -84,37 +84,11 @@ std::optional<MemoryPlan> streaming_plan(const EstimateSettings& settings, const
   return plan;
 }
 
-// Ctrl-C (SIGINT) and SIGTERM while the handler is installed: recorded, and the run stops at its
-// next check, removing its temporary files (a signal can only set a flag of this kind).
-volatile std::sig_atomic_t interrupt_signal = 0;
-extern "C" void record_interrupt(int signal_number) { interrupt_signal = signal_number; }
-
-class InterruptHandler {
- public:
-  InterruptHandler() {
-    interrupt_signal = 0;
-    previous_interrupt_ = std::signal(SIGINT, record_interrupt);
-    previous_terminate_ = std::signal(SIGTERM, record_interrupt);
-  }
-  InterruptHandler(const InterruptHandler&) = delete;
-  InterruptHandler& operator=(const InterruptHandler&) = delete;
-  ~InterruptHandler() {
-    std::signal(SIGINT, previous_interrupt_);
-    std::signal(SIGTERM, previous_terminate_);
-  }
-  [[nodiscard]] static bool interrupted() { return interrupt_signal != 0; }
-
- private:
-  void (*previous_interrupt_)(int);
-  void (*previous_terminate_)(int);
-};
-
 int run_out_of_core(const EstimateCommand& command, const MemoryPlan& plan, EstimateOptions options,
                     std::chrono::steady_clock::time_point start) {
   const EstimateSettings& settings = command.settings;
   std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
   options.tile_points = plan.tile_points;
-  const InterruptHandler handler;
   FileEstimateOptions file_options;
   file_options.temp_dir = settings.temp_dir;
   file_options.chunk_points = plan.chunk_points;
@@ -136,6 +110,8 @@ int run_estimate(const EstimateCommand& command, const MpiSession& session) {
     return estimate_across_processes(session, command.input, command.output, settings);
   }
   EstimateOptions options = library_options(settings);
+  const InterruptHandler interrupts;  // Ctrl-C: exit 130, nothing left behind (interrupt_handler.h)
+  options.progress = stop_when_interrupted(std::move(options.progress));
   if (settings.out_of_core && !can_tile(options, settings.dimension))
     throw std::invalid_argument("--out-of-core is available with --method exact in 3D, without --robust");
   if (!settings.max_memory.empty()) {

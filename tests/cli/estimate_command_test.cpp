@@ -511,13 +511,16 @@ TEST_F(EstimateCommand, MaxMemoryGoesOutOfCoreWhenTheCloudDoesNotFit) {
   EXPECT_TRUE(folder_has_only({"sphere.xyz", "out.ply"}));
 }
 
-// SIGTERM (as Ctrl-C's SIGINT) during an out-of-core run: exit 130, no output, no temporary file.
-TEST_F(EstimateCommand, InterruptedOutOfCoreRunLeavesNothing) {
+// SIGTERM (as Ctrl-C's SIGINT) during a run, in memory or out of core: exit 130, no output, no
+// temporary file.
+TEST_F(EstimateCommand, InterruptedRunsLeaveNothing) {
   const std::string input = sphere_xyz(100000);
   const std::string output = (folder_ / "out.ply").string();
-  const RunResult run = run_vcm("estimate " + input + " -o " + output +
-                                " --out-of-core --tile-points 20000 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?; true ");
-  EXPECT_NE(run.output.find("exit=130"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("interrupted: no output written, temporary files removed"), std::string::npos) << run.output;
-  EXPECT_TRUE(folder_has_only({"sphere.xyz"}));
+  for (const std::string options : {"", " --out-of-core --tile-points 20000"}) {
+    const RunResult run = run_vcm("estimate " + input + " -o " + output + options +
+                                  " 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?; true ");
+    EXPECT_NE(run.output.find("exit=130"), std::string::npos) << options << run.output;
+    EXPECT_NE(run.output.find("interrupted: no output written, temporary files removed"), std::string::npos) << run.output;
+    EXPECT_TRUE(folder_has_only({"sphere.xyz"})) << options;
+  }
 }
