@@ -33,8 +33,8 @@ run() {
   tiles=$(sed -n 's/^\[vcm\] \([0-9]*\) tiles, halo.*/\1/p' log.txt | tail -1)
   overhead=$(sed -n 's/.*), \([0-9.]*\) points processed per point owned.*/\1/p' log.txt | tail -1)
   seconds=$wall
-  printf "%-34s %11d %9.2f %8.2f %8s %9s %6s %8s\n" "$name" "$points" "$wall" \
-    "$(echo "$wall * 1000000 / $points" | bc -l)" "$(echo "scale=2; ($wall / $points) / ($baseline / 1000000)" | bc -l 2>/dev/null || echo -)" \
+  printf "%-34s %11d %9.2f %8.2f %8.2f %9s %6s %8s\n" "$name" "$points" "$wall" \
+    "$(echo "$wall * 1000000 / $points" | bc -l)" "$(echo "($wall * 1000000 / $points) / $baseline" | bc -l)" \
     "$peak" "${tiles:-1}" "${overhead:-1.00}"
 }
 
@@ -43,7 +43,7 @@ median() { printf "%s\n" "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
 echo "vcm: $("$vcm" --version | head -1); $(nproc) cores; $(date -u +%Y-%m-%d)"
 [ -f scene_1000000.ply ] || /usr/bin/python3 "$here/make_scene.py" 1000000 scene_1000000.ply
 printf "%-34s %11s %9s %8s %8s %9s %6s %8s\n" run points "wall s" "us/pt" "x 1M" "peak MiB" tiles halo
-baseline=1000000  # until the 1M in-core median is known: the ratio column reads 1 us/pt
+baseline=1  # seconds for 1M points: until the 1M in-core median is known, the ratio column is us/pt
 times=()
 for k in 1 2 3; do
   run "1M in core (run $k)" 1000000 scene_1000000.ply -o out.ply
@@ -60,7 +60,7 @@ echo "1M out of core, median of 3: $(median "${times[@]}") s"
 rm -f out.ply scene_1000000.ply
 for n in "${sizes[@]}"; do
   /usr/bin/python3 "$here/make_scene.py" "$n" "scene_$n.ply"
-  run "$n --max-memory 4G" "$n" "scene_$n.ply" -o out.ply --max-memory 4G
+  run "$n --max-memory 4G" "$n" "scene_$n.ply" -o out.ply --max-memory 4G || { cat log.txt; exit 1; }
   grep -E "^\[vcm\] memory:" log.txt | sed 's/^/    /'
   rm -f out.ply "scene_$n.ply"
 done

@@ -37,13 +37,15 @@ def block(index, count, rng):
         w, d, h = rng.uniform(12, 30), rng.uniform(12, 30), rng.uniform(6, 20)
         cx, cy = rng.uniform(x0 + 18, x0 + BLOCK_SIZE - 18), rng.uniform(18, BLOCK_SIZE - 18)
         boxes.append((cx - w / 2, cy - d / 2, w, d, h))
-    # Ground outside the footprints (drawn with a margin, then filtered).
-    gx = rng.uniform(x0, x0 + BLOCK_SIZE, int(n_ground * 1.4))
-    gy = rng.uniform(0, BLOCK_SIZE, gx.size)
-    outside = np.ones(gx.size, bool)
-    for bx, by, w, d, _ in boxes:
-        outside &= ~((gx > bx) & (gx < bx + w) & (gy > by) & (gy < by + d))
-    gx, gy = gx[outside][:n_ground], gy[outside][:n_ground]
+    # Ground outside the footprints: drawn, filtered, drawn again until there are enough.
+    gx, gy = np.empty(0), np.empty(0)
+    while gx.size < n_ground:
+        x, y = rng.uniform(x0, x0 + BLOCK_SIZE, n_ground), rng.uniform(0, BLOCK_SIZE, n_ground)
+        outside = np.ones(x.size, bool)
+        for bx, by, w, d, _ in boxes:
+            outside &= ~((x > bx) & (x < bx + w) & (y > by) & (y < by + d))
+        gx, gy = np.concatenate([gx, x[outside]]), np.concatenate([gy, y[outside]])
+    gx, gy = gx[:n_ground], gy[:n_ground]
     parts = [np.column_stack([gx, gy, terrain(gx, gy)])]
     # Walls and roofs.
     areas = np.array([2 * (w + d) * h + w * d for _, _, w, d, h in boxes])
@@ -72,7 +74,8 @@ def block(index, count, rng):
     points = np.concatenate(parts)
     points += rng.normal(scale=NOISE, size=points.shape)
     rng.shuffle(points)  # scanners interleave; the file's order is not spatial
-    return points[:count] + ORIGIN
+    assert len(points) == count
+    return points + ORIGIN
 
 
 def main():

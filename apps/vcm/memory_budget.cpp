@@ -61,7 +61,7 @@ std::uint64_t parse_memory_size(std::string_view text) {
 
 std::string memory_text(double bytes) {
   char text[32];
-  if (bytes >= 1024.0 * 1024.0 * 1024.0) std::snprintf(text, sizeof text, "%.1f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
+  if (bytes >= 1024.0 * 1024.0 * 1024.0) std::snprintf(text, sizeof text, "%.2f GiB", bytes / (1024.0 * 1024.0 * 1024.0));
   else std::snprintf(text, sizeof text, "%.0f MiB", bytes / (1024.0 * 1024.0));
   return text;
 }

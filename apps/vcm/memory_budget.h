@@ -20,7 +20,7 @@ namespace vcm::cli {
 /// an optional trailing "B" or "iB"). std::invalid_argument naming --max-memory otherwise.
 [[nodiscard]] std::uint64_t parse_memory_size(std::string_view text);
 
-/// "1.2 GiB", "96 MiB": a size as the messages print it.
+/// "1.25 GiB", "96 MiB": a size as the messages print it.
 [[nodiscard]] std::string memory_text(double bytes);
 
 /// MemAvailable of /proc/meminfo in bytes; empty where it cannot be read.
