@@ -22,7 +22,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(VCM_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(VCM_READER_SOURCES
     ${VCM_ROOT}/src/io/read_point_cloud.cpp
+    ${VCM_ROOT}/src/io/read_point_chunks.cpp
     ${VCM_ROOT}/src/io/read_support.cpp
+    ${VCM_ROOT}/src/io/text_rows.cpp
     ${VCM_ROOT}/src/io/ply_header.cpp
     ${VCM_ROOT}/src/io/ply_reader.cpp
     ${VCM_ROOT}/src/io/pcd_header.cpp

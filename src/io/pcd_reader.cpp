@@ -22,6 +22,7 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <optional>
 #include <span>
 #include <unordered_set>
 
@@ -180,19 +181,29 @@ class PointFilter {
   }
 
   PointCloud finish(PointCloudBuilder& builder, std::size_t kept) const {
+    check_kept(kept);
+    PointCloud cloud = builder.finish(file_, kept);
+    report();
+    return cloud;
+  }
+
+  /// @throws InputError when NaN points were skipped and fewer than 4 are left.
+  void check_kept(std::uint64_t kept) const {
     if (skipped_ > 0 && kept < 4) {
       throw_input_error(file_, 0,
                         std::to_string(kept) + " points with finite x y z (" +
                             std::to_string(skipped_) +
                             " with a NaN coordinate skipped), at least 4 are needed");
     }
-    PointCloud cloud = builder.finish(file_, kept);
+  }
+
+  /// The stderr line about the skipped points, if any.
+  void report() const {
     if (skipped_ > 0) {
       std::fprintf(stderr, "[vcm] %s: skipped %llu of %llu points whose x, y or z is NaN\n",
                    file_.c_str(), static_cast<unsigned long long>(skipped_),
                    static_cast<unsigned long long>(points_));
     }
-    return cloud;
   }
 
  private:
@@ -243,7 +254,7 @@ PointCloud decode_binary_points(const std::string& file, const PcdHeader& header
   return filter.finish(builder, kept);
 }
 
-PointCloud read_binary(const std::string& file, const PcdHeader& header, const PcdLayout& layout,
+void check_binary_size(const std::string& file, const PcdHeader& header, const PcdLayout& layout,
                        std::string_view bytes) {
   const std::size_t available = bytes.size() - header.data_offset;
   const std::uint64_t whole_points = available / layout.point_bytes;
@@ -253,6 +264,11 @@ PointCloud read_binary(const std::string& file, const PcdHeader& header, const P
                           " points of " + std::to_string(layout.point_bytes) +
                           " bytes, the file ends after " + std::to_string(whole_points));
   }
+}
+
+PointCloud read_binary(const std::string& file, const PcdHeader& header, const PcdLayout& layout,
+                       std::string_view bytes) {
+  check_binary_size(file, header, layout, bytes);
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + header.data_offset);
   return decode_binary_points(file, header, layout, data, false);
 }
@@ -391,6 +407,35 @@ PointCloud read_pcd(const std::string& file, std::string_view bytes) {
       return read_binary_compressed(file, header, layout, bytes);
   }
   throw_input_error(file, 0, "unknown DATA encoding");  // not reached: parse_encoding checks
+}
+
+std::optional<std::uint64_t> for_each_binary_pcd_position(const std::string& file, std::string_view bytes,
+                                                         const PcdPositionConsumer& add) {
+  const PcdHeader header = parse_pcd_header(file, bytes);
+  const PcdLayout layout = layout_of(file, header);
+  if (header.points == 0) throw_input_error(file, 0, "no points");
+  if (header.encoding != PcdEncoding::Binary) return std::nullopt;
+  check_binary_size(file, header, layout, bytes);
+  std::array<const ValueSlot*, 3> axes{};
+  for (const ValueSlot& slot : layout.slots)
+    if (slot.axis >= 0) axes[static_cast<std::size_t>(slot.axis)] = &slot;
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data() + header.data_offset);
+  PointFilter filter(file, header.points);
+  std::uint64_t kept = 0;
+  std::array<double, 3> position{};
+  for (std::uint64_t point = 0; point < header.points; ++point) {
+    const unsigned char* record = data + point * layout.point_bytes;
+    for (std::size_t axis = 0; axis < 3; ++axis)
+      position[axis] = decode(axes[axis]->type, axes[axis]->size, record + axes[axis]->field_start + axes[axis]->element_start);
+    if (!filter.keep(position, 0, point)) continue;
+    ++kept;
+    add(position, header.data_offset + (point + 1) * layout.point_bytes);
+  }
+  filter.check_kept(kept);
+  if (kept == 0) throw_input_error(file, 0, "no points");
+  if (kept < 4) throw_input_error(file, 0, std::to_string(kept) + " points, at least 4 are needed");
+  filter.report();
+  return kept;
 }
 
 }  // namespace vcm::detail

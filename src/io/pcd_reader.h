@@ -11,6 +11,10 @@
 
 #include "io/read_support.h"
 
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -22,5 +26,17 @@ namespace vcm::detail {
 /// @return positions #P by 3 and the extras, rows in file order without the NaN points, #P >= 4
 /// @throws InputError naming the file and, for the header and ASCII data, the line
 [[nodiscard]] PointCloud read_pcd(const std::string& file, std::string_view bytes);
+
+/// Called with each kept point's x y z and the byte offset just past its record.
+using PcdPositionConsumer = std::function<void(const std::array<double, 3>& position, std::size_t parsed)>;
+
+/// The x y z of a PCD file whose DATA is binary, point by point in file order, as read_pcd()
+/// reads them (NaN points skipped and counted on stderr; the same checks and messages), for the
+/// streamed reader (read_point_chunks.h). Empty, before any point is handed out, for DATA ascii
+/// and binary_compressed, which read_pcd() reads whole.
+/// @return the number of points kept
+/// @throws InputError as read_pcd() does
+std::optional<std::uint64_t> for_each_binary_pcd_position(const std::string& file, std::string_view bytes,
+                                                         const PcdPositionConsumer& add);
 
 }  // namespace vcm::detail

@@ -3,6 +3,8 @@
 #include "vcm/io/read_point_chunks.h"
 
 #include "io/las_reader.h"
+#include "io/pcd_header.h"
+#include "io/pcd_reader.h"
 #include "io/ply_reader.h"
 #include "io/read_support.h"
 #include "io/text_rows.h"
@@ -123,7 +125,7 @@ std::uint64_t read_whole(const std::string& path, ChunkSink& sink) {
 std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows, const PointChunkConsumer& consume) {
   if (chunk_rows == 0) throw std::invalid_argument("read_point_chunks: chunk_rows must be >= 1, got 0");
   const detail::InputFormat format = detail::input_format(path);
-  if (format == detail::InputFormat::Off || format == detail::InputFormat::Pcd) {
+  if (format == detail::InputFormat::Off) {
     ChunkSink sink(path, chunk_rows, consume, nullptr);
     return read_whole(path, sink);
   }
@@ -133,6 +135,13 @@ std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows,
     case detail::InputFormat::Xyz: return stream_xyz(path, mapped, sink);
     case detail::InputFormat::Csv: return stream_csv(path, mapped, sink);
     case detail::InputFormat::Las: return stream_las(path, mapped, sink);
+    case detail::InputFormat::Pcd: {
+      const auto kept = detail::for_each_binary_pcd_position(
+          path, mapped.view(), [&](const std::array<double, 3>& p, std::size_t parsed) { sink.add(p[0], p[1], p[2], parsed); });
+      if (kept) return sink.finish();
+      ChunkSink whole(path, chunk_rows, consume, nullptr);
+      return read_whole(path, whole);
+    }
     default: break;
   }
   if (const auto records = detail::ply_vertex_records(path, mapped.view())) return stream_ply(path, mapped, *records, sink);
@@ -142,9 +151,13 @@ std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows,
 
 std::optional<std::uint64_t> streamed_point_count(const std::string& path) {
   const detail::InputFormat format = detail::input_format(path);
-  if (format == detail::InputFormat::Off || format == detail::InputFormat::Pcd) return std::nullopt;
+  if (format == detail::InputFormat::Off) return std::nullopt;
   MappedFile mapped(path);
   if (format == detail::InputFormat::Las) return detail::read_las_header(path, mapped.view()).point_count;
+  if (format == detail::InputFormat::Pcd) {
+    const detail::PcdHeader header = detail::parse_pcd_header(path, mapped.view());
+    return header.encoding == detail::PcdEncoding::Binary ? std::optional(header.points) : std::nullopt;
+  }
   if (format == detail::InputFormat::Ply) {
     const auto records = detail::ply_vertex_records(path, mapped.view());
     return records ? std::optional(records->count) : std::nullopt;

@@ -1,8 +1,8 @@
 // tests/io/read_point_chunks_test.cpp — read_point_chunks() hands out the positions that
 // read_point_cloud() reads, bit for bit, in file order, in chunks of at most the size asked, for
-// the streamed formats (binary PLY, LAS, XYZ, CSV) and those read whole (ASCII PLY, PCD, OFF);
-// errors are read_point_cloud()'s; streamed_point_count() bounds the count from the header or the
-// lines. PointCloudWriter written in blocks gives write_point_cloud()'s bytes.
+// the streamed formats (binary PLY, LAS, XYZ, CSV, binary PCD) and those read whole (ASCII PLY,
+// ASCII PCD, OFF); errors are read_point_cloud()'s; streamed_point_count() bounds the count from
+// the header or the lines. PointCloudWriter written in blocks gives write_point_cloud()'s bytes.
 #include "vcm/errors.h"
 #include "vcm/io/read_point_chunks.h"
 #include "vcm/io/read_point_cloud.h"
@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -84,6 +85,10 @@ TEST_F(ReadPointChunks, StreamedAndWholeReadFormatsGiveTheReadersPositions) {
   for (const std::string name : {"binary.ply", "cloud.csv", "cloud.las", "cloud.pcd"})
     vcm::write_point_cloud(path_of(name), columns, table);
   vcm::write_point_cloud(path_of("ascii.ply"), columns, table, {.ascii = true});
+  vcm::write_point_cloud(path_of("ascii.pcd"), columns, table, {.ascii = true});
+  Eigen::MatrixXd with_nan = table;  // PCL's invalid points: skipped by both readers
+  for (Eigen::Index i = 0; i < with_nan.rows(); i += 10) with_nan(i, 1) = std::nan("");
+  vcm::write_point_cloud(path_of("nan.pcd"), columns, with_nan);
   std::ostringstream xyz;
   xyz.precision(17);
   xyz << "# a comment\n\n";
@@ -91,7 +96,8 @@ TEST_F(ReadPointChunks, StreamedAndWholeReadFormatsGiveTheReadersPositions) {
   write_file("normals.xyz", xyz.str());
   write_file("bom.csv", "\xEF\xBB\xBF" "id, Z ,y,X\n\n1,3,2,1\n2,6,5,4\n\n3,9,8,7\n4,1,1,1");  // no final newline
   write_file("cloud.off", "OFF\n4 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
-  for (const std::string name : {"binary.ply", "cloud.csv", "cloud.las", "cloud.pcd", "ascii.ply", "normals.xyz", "bom.csv", "cloud.off"})
+  for (const std::string name : {"binary.ply", "cloud.csv", "cloud.las", "cloud.pcd", "nan.pcd", "ascii.pcd", "ascii.ply",
+                                 "normals.xyz", "bom.csv", "cloud.off"})
     expect_same_positions(path_of(name));
 
   EXPECT_EQ(vcm::streamed_point_count(path_of("binary.ply")), 2500u);
@@ -99,7 +105,9 @@ TEST_F(ReadPointChunks, StreamedAndWholeReadFormatsGiveTheReadersPositions) {
   EXPECT_GE(vcm::streamed_point_count(path_of("normals.xyz")).value_or(0), 2500u);
   EXPECT_GE(vcm::streamed_point_count(path_of("cloud.csv")).value_or(0), 2500u);
   EXPECT_EQ(vcm::streamed_point_count(path_of("ascii.ply")), std::nullopt);
-  EXPECT_EQ(vcm::streamed_point_count(path_of("cloud.pcd")), std::nullopt);
+  EXPECT_EQ(vcm::streamed_point_count(path_of("cloud.pcd")), 2500u);
+  EXPECT_EQ(read_in_chunks(path_of("nan.pcd"), 100).rows(), 2250);
+  EXPECT_EQ(vcm::streamed_point_count(path_of("ascii.pcd")), std::nullopt);
   EXPECT_EQ(vcm::streamed_point_count(path_of("cloud.off")), std::nullopt);
 }
 
