@@ -9,8 +9,8 @@
 #
 #   bash bench/bench_out_of_core.sh BUILD_DIR WORK_DIR [SIZES...]   (default sizes: 10000000 100000000)
 #
-# WORK_DIR needs about 560 bytes a point of the largest size free (the scene 24, the output 248,
-# the run's temporary files up to ~290). 100M points take ~40 minutes on 2 cores.
+# WORK_DIR needs about 460 bytes a point of the largest size free (the scene 24, the output 188,
+# the run's temporary files up to ~240). 100M points take ~40 minutes on 2 cores.
 set -euo pipefail
 build=${1:?usage: bench_out_of_core.sh BUILD_DIR WORK_DIR [SIZES...]}
 work=${2:?usage: bench_out_of_core.sh BUILD_DIR WORK_DIR [SIZES...]}

@@ -84,10 +84,11 @@ namespace {
 constexpr double kOutOfCoreFixedBytes = 24.0 * 1024 * 1024;
 constexpr double kChunkBytesPerPoint = 120.0;
 // A tile's working set out of core, per point processed: its cells, convolved matrices, k-d
-// trees, estimates and output rows, without the whole cloud's arrays beside them. Measured on
-// 1M noisy icosahedron points (docs/benchmarks.md, "Out of core"): 104 MiB peak with tiles of
-// 129k points (183k processed), 317 MiB with 500k (585k processed), ~500 B a point; rounded up.
-constexpr double kOutOfCoreTileBytesPerPoint = 600.0;
+// trees, estimates and output rows, without the whole cloud's arrays beside them. Measured
+// (docs/benchmarks.md, "Out of core"): ~550 B on a noisy icosahedron (surface points), ~850 to
+// ~1,000 B on the LiDAR-like scene of bench/make_scene.py, whose tree crowns are volumes (3,249 MiB
+// peak with tiles of 3.1M points at 100M points); the larger, rounded.
+constexpr double kOutOfCoreTileBytesPerPoint = 1000.0;
 
 MemoryPlan out_of_core_plan(std::size_t point_count, double limit, const std::string& budget_text, bool given,
                             bool asked) {

@@ -293,6 +293,10 @@ std::optional<PlyVertexRecords> ply_vertex_records(const std::string& file, std:
   const auto vertex_elements = std::count_if(header.elements.begin(), header.elements.end(),
                                              [](const PlyElement& element) { return element.name == "vertex"; });
   if (header.format == PlyFormat::Ascii || vertex_elements != 1) return std::nullopt;
+  // The vertex properties are checked before the body, as read_ply() does.
+  const auto vertex = std::find_if(header.elements.begin(), header.elements.end(),
+                                   [](const PlyElement& element) { return element.name == "vertex"; });
+  const VertexColumns columns = vertex_columns(file, *vertex);
   PlyVertexRecords records;
   records.swap_bytes = (header.format == PlyFormat::BinaryBigEndian) != (std::endian::native == std::endian::big);
   std::size_t position = header.body_offset;
@@ -309,7 +313,6 @@ std::optional<PlyVertexRecords> ply_vertex_records(const std::string& file, std:
       position += element.count * stride;
       continue;
     }
-    const VertexColumns columns = vertex_columns(file, element);
     std::size_t offset = 0;
     for (std::size_t index = 0; index < element.properties.size(); ++index) {
       const PlyProperty& property = element.properties[index];

@@ -88,6 +88,9 @@ std::uint64_t stream_csv(const std::string& file, MappedFile& mapped, ChunkSink&
 
 std::uint64_t stream_ply(const std::string& file, MappedFile& mapped, const detail::PlyVertexRecords& records, ChunkSink& sink) {
   const std::string_view bytes = mapped.view();
+  // read_ply() checks the count before the coordinates: the same first message.
+  if (records.count == 0) detail::throw_input_error(file, 0, "no points");
+  if (records.count < 4) detail::throw_input_error(file, 0, std::to_string(records.count) + " points, at least 4 are needed");
   for (std::uint64_t vertex = 0; vertex < records.count; ++vertex) {
     const std::array<double, 3> p = records.position(bytes, vertex);
     for (const double coordinate : p) {
