@@ -516,11 +516,15 @@ TEST_F(EstimateCommand, MaxMemoryGoesOutOfCoreWhenTheCloudDoesNotFit) {
 TEST_F(EstimateCommand, InterruptedRunsLeaveNothing) {
   const std::string input = sphere_xyz(100000);
   const std::string output = (folder_ / "out.ply").string();
+  const std::string log = (folder_ / "run.log").string();
   for (const std::string options : {"", " --out-of-core --tile-points 20000"}) {
-    const RunResult run = run_vcm("estimate " + input + " -o " + output + options +
-                                  " 2>&1 & pid=$!; sleep 0.5; kill -TERM $pid; wait $pid; echo exit=$?; true ");
+    // The signal once the run has printed its first line (its handler is installed by then, however
+    // slow the start under a sanitizer), within 30 s.
+    const RunResult run = run_vcm("estimate " + input + " -o " + output + options + " > " + log + " 2>&1 & pid=$!; " +
+                                  "for i in $(seq 600); do grep -q '^\\[vcm\\] ' " + log + " && break; sleep 0.05; done; " +
+                                  "kill -TERM $pid; wait $pid; echo exit=$?; cat " + log + "; true ");
     EXPECT_NE(run.output.find("exit=130"), std::string::npos) << options << run.output;
     EXPECT_NE(run.output.find("interrupted: no output written, temporary files removed"), std::string::npos) << run.output;
-    EXPECT_TRUE(folder_has_only({"sphere.xyz"})) << options;
+    EXPECT_TRUE(folder_has_only({"sphere.xyz", "run.log"})) << options;
   }
 }
