@@ -30,8 +30,6 @@
 namespace vcm {
 namespace {
 
-// The tiles' halos, as split_into_tiles() widens them (tiles.cpp): rounding of the distances.
-constexpr double kHaloMargin = 1e-9;
 // The tiles are planned on at most this many points (coordinate-hash sample): 12 MiB.
 constexpr std::size_t kSampleCapacity = std::size_t{1} << 19;
 // Bytes buffered per tile while the points are bucketed, and read per tile in the merge.
@@ -357,9 +355,7 @@ class FileRun {
     std::filesystem::remove(points_path_, ignored);
     const detail::CloudContext context = detail::cloud_context(radii, cloud_.centroid(), ball_counts, options_, report_);
     report_.say("%zu tiles, halo %.6g (%s), %.2f points processed per point owned (out of core, in %s)", summary_.tile_count,
-                summary_.halo, R > r || options_.normals_only ? (options_.normals_only ? "max(2 R + r, 2 r)" : "2 R + 2 r")
-                                                               : "3.5 r + max(2 R, 1.5 r)",
-                summary_.processed_per_owned, file_options_.temp_dir.empty() ? "the output's folder" : file_options_.temp_dir.c_str());
+                summary_.halo, detail::halo_formula(options_, R, r).c_str(), summary_.processed_per_owned, file_options_.temp_dir.empty() ? "the output's folder" : file_options_.temp_dir.c_str());
     summary_.warnings = context.warnings;
     estimate_tiles(buckets_paths(), context);
     merge();
@@ -408,7 +404,7 @@ class FileRun {
   // Pass 3: each point to its tiles' files; the probes' ball counts.
   std::vector<int> bucket(const TilePlan& plan, double convolution_radius) {
     Buckets buckets(folder_, plan.tile_count(), tile_buffer_bytes(file_options_.buffer_bytes, plan.tile_count()));
-    const double halo = summary_.halo * (1.0 + kHaloMargin);
+    const double halo = summary_.halo * (1.0 + detail::kHaloMargin);
     std::vector<int> ball_counts(probes_.size(), 0);
     std::vector<std::size_t> near;
     std::uint64_t processed = 0;

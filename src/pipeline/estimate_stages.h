@@ -72,6 +72,13 @@ void warn_if_mostly_features(double edge_share, double boundary_share, std::vect
 /// than 4 get far-away companions, beyond the halo, whose estimates are dropped.
 void pad_small_tile(Points& points, Eigen::Index own_count, double halo);
 
+/// A point is in a tile's halo when its distance to the tile is at most the halo width times
+/// (1 + kHaloMargin): the margin covers the rounding of the distances the stages compare.
+constexpr double kHaloMargin = 1e-9;
+
+/// halo_width()'s formula for these options and radii, as the log prints it ("3.5 r + max(2 R, 1.5 r)").
+[[nodiscard]] std::string halo_formula(const EstimateOptions& options, double offset_radius, double convolution_radius);
+
 /// estimate() with options.tile_points below the point count (tiles.cpp).
 [[nodiscard]] Estimates estimate_tiled(const Points& points, const EstimateOptions& options);
 

@@ -19,10 +19,6 @@
 namespace vcm {
 namespace {
 
-// A point q is in a part's halo when its distance to the part's box is at most the halo width.
-// The margin covers the rounding of the distances that the stages compare with their radii.
-constexpr double kHaloMargin = 1e-9;
-
 // rows[begin, end) is a part of the cloud, `candidates` (increasing) every row within the halo
 // of the part's parent: the part's tiles are appended to `tiles`.
 void split_part(const Points& points, std::vector<std::uint32_t>& rows, std::uint32_t begin, std::uint32_t end,
@@ -153,12 +149,12 @@ double tile_halo(const Points& points, const EstimateOptions& options, const det
   return halo_width(options, context.radii.offset_radius, reach);
 }
 
-std::string halo_formula(const EstimateOptions& options, double offset_radius, double convolution_radius) {
+}  // namespace
+
+std::string detail::halo_formula(const EstimateOptions& options, double offset_radius, double convolution_radius) {
   if (options.normals_only) return "max(2 R + r, 2 r)";
   return offset_radius > convolution_radius ? "2 R + 2 r" : "3.5 r + max(2 R, 1.5 r)";
 }
-
-}  // namespace
 
 double halo_width(const EstimateOptions& options, double offset_radius, double convolution_radius) {
   const double R = offset_radius, r = convolution_radius;
@@ -176,7 +172,7 @@ std::vector<Tile> split_into_tiles(const Points& points, std::size_t max_tile_po
   if (points.rows() == 0) return tiles;
   std::vector<std::uint32_t> rows(static_cast<std::size_t>(points.rows()));
   std::iota(rows.begin(), rows.end(), 0u);
-  const double halo = halo_width * (1.0 + kHaloMargin);
+  const double halo = halo_width * (1.0 + detail::kHaloMargin);
   split_part(points, rows, 0, static_cast<std::uint32_t>(rows.size()), std::vector<std::uint32_t>(rows), max_tile_points,
              halo * halo, tiles);
   return tiles;
@@ -257,7 +253,7 @@ Estimates detail::estimate_tiled(const Points& points, const EstimateOptions& op
   std::size_t processed = 0;
   for (const Tile& tile : tiles) processed += tile.owned.size() + tile.halo.size();
   report.say("%zu tiles, halo %.6g (%s%s), %.2f points processed per point owned", tiles.size(), halo,
-             halo_formula(options, context.radii.offset_radius, reach).c_str(), options.kernel == Kernel::Knn ? ", r the k-th neighbour's reach" : "",
+             detail::halo_formula(options, context.radii.offset_radius, reach).c_str(), options.kernel == Kernel::Knn ? ", r the k-th neighbour's reach" : "",
              static_cast<double>(processed) / static_cast<double>(points.rows()));
   return run_tiles(points, tiles, options, context, halo, report);
 }
