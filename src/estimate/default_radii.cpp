@@ -26,16 +26,19 @@ SuggestedRadii radii_from_probe_distances(std::vector<double> distances, double 
   return SuggestedRadii{radius, offset_factor * radius};
 }
 
-SuggestedRadii suggest_radii(const Points& points, int neighbor_count, double offset_factor) {
-  if (points.rows() < 2) throw std::invalid_argument("points: at least 2 are needed to derive radii");
-  const KdTree tree(points);
+std::vector<double> probe_neighbor_distances(const KdTree& tree, const Points& points, int neighbor_count) {
   std::vector<double> distances;
   std::vector<Neighbor> neighbors;
   for (const Eigen::Index row : probe_rows(points.rows())) {
     tree.nearest(points.row(row).transpose(), neighbor_count, neighbors);
     distances.push_back(std::sqrt(neighbors.back().squared_distance));
   }
-  return radii_from_probe_distances(std::move(distances), offset_factor);
+  return distances;
+}
+
+SuggestedRadii suggest_radii(const Points& points, int neighbor_count, double offset_factor) {
+  if (points.rows() < 2) throw std::invalid_argument("points: at least 2 are needed to derive radii");
+  return radii_from_probe_distances(probe_neighbor_distances(KdTree(points), points, neighbor_count), offset_factor);
 }
 
 }  // namespace vcm

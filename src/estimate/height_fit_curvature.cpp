@@ -149,16 +149,19 @@ bool fit_quadric(const Points& points, const std::vector<Neighbor>& samples, con
 
 }  // namespace
 
-int typical_ball_count(const Points& points, double radius) {
-  if (points.rows() == 0) return 0;
-  const KdTree tree(points);
+std::vector<int> probe_ball_counts(const KdTree& tree, const Points& points, double radius) {
   std::vector<int> counts;
   std::vector<Neighbor> found;
   for (const Eigen::Index row : probe_rows(points.rows())) {
     tree.within_radius(points.row(row).transpose(), radius, found);
     counts.push_back(static_cast<int>(found.size()));
   }
-  return median_ball_count(std::move(counts));
+  return counts;
+}
+
+int typical_ball_count(const Points& points, double radius) {
+  if (points.rows() == 0) return 0;
+  return median_ball_count(probe_ball_counts(KdTree(points), points, radius));
 }
 
 int median_ball_count(std::vector<int> counts) {

@@ -169,24 +169,11 @@ detail::CloudContext detail::cloud_context(const Radii& radii, const Eigen::Vect
 detail::CloudContext detail::cloud_context(const Points& input_points, const EstimateOptions& options, const Report& report) {
   // One tree for the probes of the radii and of the ball counts (default_radii.h: probe_rows).
   const KdTree tree(input_points);
-  const std::vector<Eigen::Index> probes = probe_rows(input_points.rows());
   const Radii radii = exact_radii(options, report, [&] {
-    std::vector<double> distances;
-    std::vector<Neighbor> neighbors;
-    for (const Eigen::Index row : probes) {
-      tree.nearest(input_points.row(row).transpose(), kDefaultBallCount, neighbors);
-      distances.push_back(std::sqrt(neighbors.back().squared_distance));
-    }
-    return radii_from_probe_distances(std::move(distances));
+    return radii_from_probe_distances(probe_neighbor_distances(tree, input_points, kDefaultBallCount));
   });
-  std::vector<int> counts;
-  if (options.kernel != Kernel::Knn) {
-    std::vector<Neighbor> found;
-    for (const Eigen::Index row : probes) {
-      tree.within_radius(input_points.row(row).transpose(), radii.convolution_radius, found);
-      counts.push_back(static_cast<int>(found.size()));
-    }
-  }
+  const std::vector<int> counts =
+      options.kernel == Kernel::Knn ? std::vector<int>{} : probe_ball_counts(tree, input_points, radii.convolution_radius);
   return cloud_context(radii, input_points.colwise().mean().transpose(), counts, options, report);
 }
 

@@ -1,6 +1,7 @@
 // include/vcm/estimate/default_radii.h — radii derived from the data when the user gives none.
 #pragma once
 
+#include "vcm/spatial/kd_tree.h"
 #include "vcm/types.h"
 
 #include <vector>
@@ -31,6 +32,11 @@ struct SuggestedRadii {
 /// spaced in input order, row k·#P/probes for k = 0, 1, ... (a cloud read in chunks takes the
 /// same rows, include/vcm/pipeline/estimate_file.h).
 [[nodiscard]] std::vector<Eigen::Index> probe_rows(Eigen::Index point_count);
+
+/// The distance from each probe row of `points` to its neighbor_count-th nearest sample (itself
+/// the first) among the points of `tree`: what suggest_radii() takes the median of. `tree` may be
+/// built on `points` or, for a cloud read in chunks, on a part of it.
+[[nodiscard]] std::vector<double> probe_neighbor_distances(const KdTree& tree, const Points& points, int neighbor_count);
 
 /// suggest_radii() from the probes' distances to their neighbor_count-th nearest sample: r is
 /// their median (their largest where the median is 0: many duplicates), R = offset_factor · r.

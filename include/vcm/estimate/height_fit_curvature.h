@@ -10,9 +10,11 @@
 #include "vcm/covariance/convolve.h"
 #include "vcm/estimate/analyze.h"
 #include "vcm/estimate/curvature.h"
+#include "vcm/spatial/kd_tree.h"
 #include "vcm/types.h"
 
 #include <optional>
+#include <vector>
 
 namespace vcm {
 
@@ -62,6 +64,10 @@ struct HeightFit {
 /// The median number of samples in B(p, radius) over the rows probe_rows() gives
 /// (default_radii.h: up to 1000 evenly spaced; deterministic, a function of the cloud's order).
 [[nodiscard]] int typical_ball_count(const Points& points, double radius);
+
+/// The number of samples of `tree` within `radius` of each probe row of `points`
+/// (default_radii.h: probe_rows), whose median typical_ball_count() takes.
+[[nodiscard]] std::vector<int> probe_ball_counts(const KdTree& tree, const Points& points, double radius);
 
 /// The median of the probes' ball counts, as typical_ball_count() takes it (0 for none).
 [[nodiscard]] int median_ball_count(std::vector<int> counts);
