@@ -104,9 +104,9 @@ int run_out_of_core(const EstimateCommand& command, const MemoryPlan& plan, Esti
 int run_estimate(const EstimateCommand& command, const MpiSession& session) {
   const EstimateSettings& settings = command.settings;
   if (session.size() > 1) {
-    if (settings.out_of_core || !settings.temp_dir.empty())
-      throw std::invalid_argument("--out-of-core and --temp-dir do not run under mpirun (each process reads the whole "
-                                  "input there, docs/scale.md)");
+    if (!settings.temp_dir.empty() && !settings.out_of_core && settings.max_memory.empty())
+      throw std::invalid_argument("--temp-dir under mpirun needs --out-of-core or --max-memory (without them each process "
+                                  "holds the whole cloud in memory, docs/scale.md)");
     return estimate_across_processes(session, command.input, command.output, settings);
   }
   EstimateOptions options = library_options(settings);

@@ -158,9 +158,9 @@ MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> bud
   return plan;
 }
 
-MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget) {
+MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget, const std::string& budget_source) {
   const bool given = budget.has_value();
-  std::string source = "--max-memory";
+  std::string source = budget_source.empty() ? "--max-memory" : budget_source;
   if (!given) {
     budget = static_cast<std::uint64_t>(kAvailableShare * static_cast<double>(available_memory().value_or(std::uint64_t{4} << 30)));
     source = "90% of the available memory";

@@ -48,6 +48,8 @@ struct MemoryPlan {
 [[nodiscard]] MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> budget, bool can_stream);
 
 /// The out-of-core plan for the budget (--out-of-core asks for it whatever the cloud's size).
-[[nodiscard]] MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget);
+/// `budget_source` says where a given budget comes from in the report ("" : --max-memory).
+[[nodiscard]] MemoryPlan plan_out_of_core(std::size_t point_count, std::optional<std::uint64_t> budget,
+                                          const std::string& budget_source = "");
 
 }  // namespace vcm::cli

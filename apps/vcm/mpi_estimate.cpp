@@ -4,14 +4,20 @@
 // leaves at the same step with the same code and no rank waits in a collective for one that left.
 #include "mpi_estimate.h"
 
+#include "interrupt_handler.h"
+#include "memory_budget.h"
 #include "output_paths.h"
+#include "vcm/io/read_point_chunks.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
+#include "vcm/pipeline/estimate_file.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <numeric>
 #include <stdexcept>
 
@@ -163,9 +169,6 @@ Outcome check_options(const MpiSession& session, const EstimateSettings& setting
     run.options = library_options(settings);
     validate(run.options, settings.dimension);
     check_tiles_apply(run.options, settings.dimension);
-    if (!settings.max_memory.empty())
-      throw std::invalid_argument("--max-memory is not available under mpirun (every process holds the whole cloud): "
-                                  "use --tile-points");
     if (session.rank() == 0) check_cloud_output_path("--output", output);
   }));
   if (session.rank() != 0) run.options.log = nullptr, run.options.progress = nullptr;
@@ -247,16 +250,117 @@ Outcome write_output(const MpiSession& session, const std::string& output, bool 
   }));
 }
 
+// The streamed run (estimate_file.h) shared among the processes: each keeps only its own tiles.
+
+/// What every process of a streamed shared run throws once one of them failed: the agreed
+/// outcome (not a std::exception, so that outcome_of() does not map it again).
+struct AgreedFailure {
+  Outcome outcome;
+};
+
+/// estimate_file()'s processes, over the session's MPI.
+class MpiProcessGroup final : public ProcessGroup {
+ public:
+  explicit MpiProcessGroup(const MpiSession& session) : session_(session) {}
+  [[nodiscard]] int rank() const override { return session_.rank(); }
+  [[nodiscard]] int size() const override { return session_.size(); }
+  void agree(std::exception_ptr failure) const override {
+    const Outcome mine = failure ? outcome_of([&] { std::rethrow_exception(failure); }) : Outcome{};
+    const Outcome common = session_.agree(mine);
+    if (common.exit_code != 0) throw AgreedFailure{common};
+  }
+  [[nodiscard]] bool same_everywhere(std::uint64_t value) const override { return session_.same_everywhere(value); }
+  void send(const std::vector<char>& message) const override { session_.send_to_first(message); }
+  [[nodiscard]] std::vector<char> receive(int from) const override { return session_.receive_from(from); }
+
+ private:
+  const MpiSession& session_;
+};
+
+// The processes that share this machine (Open MPI's and MPICH's variables; 1 if unknown): a
+// budget taken from the available memory is theirs together.
+int processes_on_this_machine() {
+  for (const char* name : {"OMPI_COMM_WORLD_LOCAL_SIZE", "MPI_LOCALNRANKS"}) {
+    const char* text = std::getenv(name);
+    if (text != nullptr && std::atoi(text) > 0) return std::atoi(text);
+  }
+  return 1;
+}
+
+// Options and the plan: --max-memory is each process's budget; without it, the available memory
+// shared by the processes of this machine.
+Outcome plan_streamed_run(const MpiSession& session, const std::string& input, const std::string& output,
+                          const EstimateSettings& settings, EstimateOptions& options, MemoryPlan& plan) {
+  return session.agree(outcome_of([&] {
+    options = library_options(settings);
+    validate(options, settings.dimension);
+    check_tiles_apply(options, settings.dimension);
+    std::optional<std::uint64_t> budget;
+    std::string source;
+    if (!settings.max_memory.empty()) {
+      budget = parse_memory_size(settings.max_memory);
+      source = "--max-memory, each process";
+    } else if (const std::optional<std::uint64_t> available = available_memory()) {
+      const int sharing = processes_on_this_machine();
+      budget = static_cast<std::uint64_t>(0.9 * static_cast<double>(*available) / sharing);
+      source = "90% of the available memory over " + std::to_string(sharing) + " processes on this machine";
+    }
+    if (session.rank() == 0) check_cloud_output_path("--output", output);
+    const std::optional<std::uint64_t> count = streamed_point_count(input);
+    if (!count)
+      throw std::invalid_argument("mpirun with --out-of-core or --max-memory streams the input: binary PLY (vertices without "
+                                  "list properties), LAS, XYZ/TXT, CSV and binary PCD; " + input + " is read whole: convert it first");
+    plan = plan_out_of_core(*count, budget, source);
+    // Enough tiles for every process (default_tile_points' rule), unless --tile-points is given.
+    const std::size_t shared = shared_tile_count(session.size());
+    if (plan.tile_points && *count > 0)
+      plan.tile_points = std::min<std::size_t>(*plan.tile_points, std::max<std::size_t>((*count + shared - 1) / shared, kSmallestDefaultTile));
+    if (settings.tile_points > 0) {
+      plan.tile_points = settings.tile_points;
+      plan.report = "memory: out of core, tiles of at most " + std::to_string(settings.tile_points) +
+                    " points (--tile-points), chunks of " + std::to_string(plan.chunk_points);
+    }
+  }));
+}
+
+// --out-of-core or --max-memory under mpirun: estimate_file() shared by the processes, each
+// holding one tile at a time of its own tiles; process 0 merges and writes.
+int estimate_streamed_across_processes(const MpiSession& session, const std::string& input, const std::string& output,
+                                       const EstimateSettings& settings) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto thread_limit = limit_threads(settings.threads);
+  const InterruptHandler interrupts;
+  EstimateOptions options;
+  MemoryPlan plan;
+  Outcome outcome = plan_streamed_run(session, input, output, settings, options, plan);
+  if (outcome.exit_code != 0) return finish(session, outcome);
+  if (session.rank() == 0) std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
+  else options.log = nullptr, options.progress = nullptr;
+  options.tile_points = plan.tile_points;
+  const MpiProcessGroup group(session);
+  FileEstimateOptions file_options;
+  file_options.temp_dir = settings.temp_dir;
+  file_options.chunk_points = plan.chunk_points;
+  file_options.buffer_bytes = plan.buffer_bytes;
+  file_options.write = {.ascii = settings.ascii};
+  file_options.interrupted = [] { return InterruptHandler::interrupted(); };
+  file_options.processes = &group;
+  try {
+    outcome = outcome_of([&] { (void)estimate_file(input, output, options, file_options); });
+  } catch (const AgreedFailure& agreed) {
+    outcome = agreed.outcome;
+  }
+  if (outcome.exit_code == 0 && session.rank() == 0)
+    std::fprintf(stderr, "[vcm] wrote %s (%.2f s total, %d processes)\n", output.c_str(),
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), session.size());
+  return finish(session, outcome);
+}
+
 }  // namespace
 
 std::size_t default_tile_points(std::size_t point_count, int processes) {
-  // The k-d split halves parts, so ceil(N / P) makes P tiles for P a power of two. The fewest
-  // such that K processes get shares within 25% of N / K each: a tile count that K divides
-  // (K a power of two), else at most 8K (ceil(P / K) K <= P + K <= 1.25 P once P >= 4K).
-  const auto process_count = static_cast<std::size_t>(std::max(processes, 1));
-  std::size_t tile_count = 1;
-  while (tile_count < process_count || 4 * ((tile_count + process_count - 1) / process_count) * process_count > 5 * tile_count)
-    tile_count *= 2;
+  // The k-d split halves parts, so ceil(N / P) makes P tiles for P a power of two.
+  const std::size_t tile_count = shared_tile_count(processes);
   return std::max((point_count + tile_count - 1) / tile_count, kSmallestDefaultTile);
 }
 
@@ -280,6 +384,8 @@ std::vector<std::vector<std::size_t>> deal_tiles(const std::vector<Tile>& tiles,
 
 int estimate_across_processes(const MpiSession& session, const std::string& input, const std::string& output,
                               const EstimateSettings& settings) {
+  if (settings.out_of_core || !settings.max_memory.empty())
+    return estimate_streamed_across_processes(session, input, output, settings);
   const auto start = std::chrono::steady_clock::now();
   const auto thread_limit = limit_threads(settings.threads);  // per process
   SharedRun run;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <initializer_list>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -97,6 +98,27 @@ void MpiSession::gather_rows(const std::vector<double>& mine, int width, const s
   MPI_Type_free(&row);
 }
 
+// The tag of send_to_first's messages: the collectives above use none.
+constexpr int kToFirstTag = 7;
+
+void MpiSession::send_to_first(const std::vector<char>& message) const {
+  if (!connected_) throw std::logic_error("send_to_first: this process is not one of an MPI job");
+  if (message.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::logic_error("send_to_first: a message of 2^31 bytes or more");
+  MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kToFirstTag, MPI_COMM_WORLD);
+}
+
+std::vector<char> MpiSession::receive_from(int from) const {
+  if (!connected_) throw std::logic_error("receive_from: this process is not one of an MPI job");
+  MPI_Status status;
+  MPI_Probe(from, kToFirstTag, MPI_COMM_WORLD, &status);
+  int size = 0;
+  MPI_Get_count(&status, MPI_CHAR, &size);
+  std::vector<char> message(static_cast<std::size_t>(size));
+  MPI_Recv(message.data(), size, MPI_CHAR, from, kToFirstTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return message;
+}
+
 void MpiSession::abort(int exit_code) const {
   if (connected_) MPI_Abort(MPI_COMM_WORLD, exit_code);
   std::exit(exit_code);
@@ -142,6 +164,12 @@ void MpiSession::gather_rows(const std::vector<double>& mine, int, const std::ve
                              std::vector<double>& all) const {
   all = mine;
 }
+
+void MpiSession::send_to_first(const std::vector<char>&) const {
+  throw std::logic_error("send_to_first: built without MPI");
+}
+
+std::vector<char> MpiSession::receive_from(int) const { throw std::logic_error("receive_from: built without MPI"); }
 
 void MpiSession::abort(int exit_code) const { std::exit(exit_code); }
 

@@ -59,6 +59,13 @@ class MpiSession {
   void gather_rows(const std::vector<double>& mine, int width, const std::vector<std::size_t>& counts,
                    std::vector<double>& all) const;
 
+  /// Point to point, to rank 0: one message (below 2^31 bytes), received in order by
+  /// receive_from(). Without MPI, std::logic_error.
+  void send_to_first(const std::vector<char>& message) const;
+
+  /// On rank 0: the next message that rank `from` sent with send_to_first(), whatever its size.
+  [[nodiscard]] std::vector<char> receive_from(int from) const;
+
   /// The last resort, where the ranks may no longer be in step: MPI_Abort (mpirun ends every
   /// rank) with this exit code; std::exit without MPI.
   [[noreturn]] void abort(int exit_code) const;

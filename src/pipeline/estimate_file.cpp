@@ -1,5 +1,6 @@
 // src/pipeline/estimate_file.cpp — the out-of-core run of include/vcm/pipeline/estimate_file.h:
-// five passes over files in a temporary folder, each holding one chunk or one tile in memory.
+// five passes over files in a temporary folder, each holding one chunk or one tile in memory;
+// shared by several processes, each estimates its own tiles and process 0 merges them all.
 #include "vcm/pipeline/estimate_file.h"
 
 #include "common/coordinate_hash.h"
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -145,6 +147,18 @@ struct CloudSummary {
   [[nodiscard]] Eigen::Vector3d centroid() const {
     return (sum + compensation) / static_cast<double>(point_count);
   }
+  /// FNV-1a over the count, the box, the sums and the sample: equal clouds, equal fingerprints.
+  [[nodiscard]] std::uint64_t fingerprint() const {
+    std::uint64_t hash = 1469598103934665603ull;
+    const auto mix = [&](const void* data, std::size_t count) {
+      const auto* bytes = static_cast<const unsigned char*>(data);
+      for (std::size_t k = 0; k < count; ++k) hash = (hash ^ bytes[k]) * 1099511628211ull;
+    };
+    mix(&point_count, sizeof point_count);
+    for (const Eigen::Vector3d* v : {&low, &high, &sum, &compensation}) mix(v->data(), 3 * sizeof(double));
+    mix(sample.data(), sample.size() * sizeof(Eigen::Vector3d));
+    return hash;
+  }
 };
 
 /// The tiles' regions: a k-d split of the sample by count. Node k splits at `split` along
@@ -156,6 +170,8 @@ class TilePlan {
   }
 
   [[nodiscard]] std::size_t tile_count() const { return tile_count_; }
+  /// The sample points in each tile's region: its share of the cloud, to deal the tiles by.
+  [[nodiscard]] const std::vector<std::size_t>& sample_counts() const { return sample_counts_; }
 
   /// The tile that owns p.
   [[nodiscard]] std::size_t owner(const Eigen::Vector3d& p) const {
@@ -208,6 +224,7 @@ class TilePlan {
       }
     }
     nodes_[index].tile = static_cast<std::ptrdiff_t>(tile_count_++);
+    sample_counts_.push_back(end - begin);
     return index;
   }
 
@@ -229,7 +246,65 @@ class TilePlan {
 
   std::vector<Node> nodes_;
   std::size_t tile_count_ = 0;
+  std::vector<std::size_t> sample_counts_;
 };
+
+/// The process of each tile: the largest sample count first, each to the process with the least
+/// so far (the lowest among equals), so that every process computes the same deal.
+std::vector<int> deal_tiles(const std::vector<std::size_t>& loads, int processes) {
+  std::vector<std::size_t> largest_first(loads.size());
+  std::iota(largest_first.begin(), largest_first.end(), std::size_t{0});
+  std::stable_sort(largest_first.begin(), largest_first.end(), [&](std::size_t a, std::size_t b) { return loads[a] > loads[b]; });
+  std::vector<std::size_t> process_loads(static_cast<std::size_t>(processes), 0);
+  std::vector<int> process_of(loads.size(), 0);
+  for (const std::size_t tile : largest_first) {
+    const auto least = std::min_element(process_loads.begin(), process_loads.end()) - process_loads.begin();
+    process_of[tile] = static_cast<int>(least);
+    process_loads[static_cast<std::size_t>(least)] += loads[tile];
+  }
+  return process_of;
+}
+
+/// A message between processes, written and read field by field (same machine layout on both
+/// sides: the processes run the same program).
+class Message {
+ public:
+  enum class Kind : char { Header, Rows, TileEnd, Failed };
+  explicit Message(Kind kind) { put(kind); }
+  explicit Message(std::vector<char> bytes) : bytes_(std::move(bytes)) {}
+
+  template <class Value>
+  void put(const Value& value) {
+    const auto* first = reinterpret_cast<const char*>(&value);
+    bytes_.insert(bytes_.end(), first, first + sizeof value);
+  }
+  void put_bytes(const char* first, std::size_t count) { bytes_.insert(bytes_.end(), first, first + count); }
+  template <class Value>
+  Value get() {
+    Value value{};
+    if (read_ + sizeof value > bytes_.size()) throw std::runtime_error("estimate_file: a message between processes cut short");
+    std::memcpy(&value, bytes_.data() + read_, sizeof value);
+    read_ += sizeof value;
+    return value;
+  }
+  [[nodiscard]] std::string get_string(std::size_t length) {
+    if (read_ + length > bytes_.size()) throw std::runtime_error("estimate_file: a message between processes cut short");
+    std::string text(bytes_.data() + read_, length);
+    read_ += length;
+    return text;
+  }
+  [[nodiscard]] Kind kind() { return bytes_.empty() ? Kind::Failed : get<Kind>(); }
+  /// What follows what was read: the payload of a Rows message.
+  [[nodiscard]] const char* rest() const { return bytes_.data() + read_; }
+  [[nodiscard]] std::size_t rest_size() const { return bytes_.size() - read_; }
+  [[nodiscard]] const std::vector<char>& bytes() const { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+  std::size_t read_ = 0;
+};
+// A tile's result file goes to process 0 in messages of at most this many bytes.
+constexpr std::size_t kMessageBytes = std::size_t{16} << 20;
 
 /// One bucketed point: its input row (the top bit set for a halo point) and x y z.
 struct BucketRecord {
@@ -328,6 +403,18 @@ void check_options(const EstimateOptions& options) {
                                 "neighbour distance); use ball or hat, or give the memory to run in core");
 }
 
+/// Where a process puts its temporary folder: --temp-dir, else the output's folder; a process
+/// other than 0 whose machine lacks that folder, the system's temporary folder.
+std::string temporary_parent(const std::string& output, const FileEstimateOptions& file_options) {
+  if (!file_options.temp_dir.empty()) return file_options.temp_dir;
+  std::string parent = std::filesystem::path(output).parent_path().string();
+  std::error_code unknown;
+  if (file_options.processes != nullptr && file_options.processes->rank() != 0 &&
+      !std::filesystem::is_directory(parent.empty() ? "." : parent, unknown))
+    parent = std::filesystem::temp_directory_path(unknown).string();
+  return parent;
+}
+
 /// The run's state from pass to pass.
 class FileRun {
  public:
@@ -337,34 +424,92 @@ class FileRun {
         output_(output),
         options_(options),
         file_options_(file_options),
-        report_(options),
-        folder_(file_options.temp_dir.empty() ? std::filesystem::path(output).parent_path().string() : file_options.temp_dir),
-        points_path_(folder_.file("points")) {}
+        group_(file_options.processes),
+        rank_(group_ != nullptr ? group_->rank() : 0),
+        process_count_(group_ != nullptr ? group_->size() : 1),
+        report_(options) {}
 
   FileEstimateSummary run() {
-    read_input();
-    const detail::Radii radii = derive_radii();
+    step([&] {
+      folder_.emplace(temporary_parent(output_, file_options_));
+      points_path_ = folder_->file("points");
+      read_input();
+    });
+    if (group_ != nullptr && !group_->same_everywhere(cloud_.fingerprint()))
+      throw InputError(input_ + ": the processes read different clouds (each process reads the whole input: every machine "
+                                "needs the same file)");
+    detail::Radii radii;
+    step([&] { radii = derive_radii(); });
     const double R = radii.offset_radius, r = radii.convolution_radius;
     summary_.offset_radius = R;
     summary_.convolution_radius = r;
     summary_.halo = halo_width(options_, R, r);
-    const TilePlan plan(std::move(cloud_.sample), leaf_sample_count());
-    summary_.tile_count = plan.tile_count();
-    const std::vector<int> ball_counts = bucket(plan, r);
-    std::error_code ignored;
-    std::filesystem::remove(points_path_, ignored);
-    const detail::CloudContext context = detail::cloud_context(radii, cloud_.centroid(), ball_counts, options_, report_);
-    report_.say("%zu tiles, halo %.6g (%s), %.2f points processed per point owned (out of core, in %s)", summary_.tile_count,
-                summary_.halo, detail::halo_formula(options_, R, r).c_str(), summary_.processed_per_owned, file_options_.temp_dir.empty() ? "the output's folder" : file_options_.temp_dir.c_str());
-    summary_.warnings = context.warnings;
-    estimate_tiles(buckets_paths(), context);
-    merge();
+    std::optional<TilePlan> plan;
+    std::vector<int> ball_counts;
+    step([&] {
+      plan.emplace(std::move(cloud_.sample), leaf_sample_count());
+      summary_.tile_count = plan->tile_count();
+      process_of_tile_ = deal_tiles(plan->sample_counts(), process_count_);
+      ball_counts = bucket(*plan, r);
+      std::error_code ignored;
+      std::filesystem::remove(points_path_, ignored);
+    });
+    detail::CloudContext context;
+    step([&] {
+      context = detail::cloud_context(radii, cloud_.centroid(), ball_counts, options_, report_);
+      say_the_tiles(R, r);
+      summary_.warnings = context.warnings;
+      estimate_tiles(context);
+    });
+    exchange();
+    step([&] {
+      if (rank_ != 0) return;
+      summary_.processed_per_owned = static_cast<double>(processed_) / static_cast<double>(cloud_.point_count);
+      const auto count = static_cast<double>(cloud_.point_count);
+      if (!options_.normals_only)
+        detail::warn_if_mostly_features(static_cast<double>(edges_) / count, static_cast<double>(borders_) / count,
+                                        summary_.warnings, report_);
+      merge();
+    });
     return summary_;
   }
 
  private:
   void check_interrupted() const {
     if (file_options_.interrupted && file_options_.interrupted()) throw Interrupted("interrupted");
+  }
+
+  [[nodiscard]] bool mine(std::size_t tile) const { return process_of_tile_[tile] == rank_; }
+
+  // One step of a shared run: whatever it throws on one process, every process throws (agree);
+  // one process alone runs it as it is.
+  template <class Step>
+  void step(Step&& body) {
+    if (group_ == nullptr) {
+      body();
+      return;
+    }
+    std::exception_ptr failure;
+    try {
+      body();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    group_->agree(failure);
+  }
+
+  void say_the_tiles(double R, double r) const {
+    const double own = static_cast<double>(std::max<std::uint64_t>(owned_, 1));
+    const std::string where = file_options_.temp_dir.empty() ? "the output's folder" : file_options_.temp_dir;
+    if (process_count_ == 1) {
+      report_.say("%zu tiles, halo %.6g (%s), %.2f points processed per point owned (out of core, in %s)", summary_.tile_count,
+                  summary_.halo, detail::halo_formula(options_, R, r).c_str(), static_cast<double>(processed_) / own, where.c_str());
+    } else {
+      const auto my_tiles = static_cast<std::size_t>(std::count(process_of_tile_.begin(), process_of_tile_.end(), rank_));
+      report_.say("%d processes: %zu tiles (%zu in process %d), halo %.6g (%s), %.2f points processed per point owned in "
+                  "them (out of core, in %s)", process_count_, summary_.tile_count, my_tiles, rank_, summary_.halo,
+                  detail::halo_formula(options_, R, r).c_str(), static_cast<double>(processed_) / own, where.c_str());
+    }
   }
 
   // Pass 1: the binary copy of x y z, the summary, the sample.
@@ -401,22 +546,28 @@ class FileRun {
     return static_cast<std::size_t>(std::max(1.0, std::floor(target)));
   }
 
-  // Pass 3: each point to its tiles' files; the probes' ball counts.
+  // Pass 3: each point to its tiles' files (this process's tiles only); the probes' ball counts.
   std::vector<int> bucket(const TilePlan& plan, double convolution_radius) {
-    Buckets buckets(folder_, plan.tile_count(), tile_buffer_bytes(file_options_.buffer_bytes, plan.tile_count()));
+    Buckets buckets(*folder_, plan.tile_count(), tile_buffer_bytes(file_options_.buffer_bytes, plan.tile_count()));
     const double halo = summary_.halo * (1.0 + detail::kHaloMargin);
     std::vector<int> ball_counts(probes_.size(), 0);
     std::vector<std::size_t> near;
-    std::uint64_t processed = 0;
     for_each_chunk(points_path_, file_options_.chunk_points, file_options_.interrupted, [&](const Points& chunk, std::uint64_t first_row) {
       for (Eigen::Index i = 0; i < chunk.rows(); ++i) {
         const Eigen::Vector3d p = chunk.row(i).transpose();
         const std::uint64_t row = first_row + static_cast<std::uint64_t>(i);
         const std::size_t owner = plan.owner(p);
-        buckets.add(owner, {row, p.x(), p.y(), p.z()});
+        if (mine(owner)) {
+          buckets.add(owner, {row, p.x(), p.y(), p.z()});
+          ++owned_;
+          ++processed_;
+        }
         plan.near(p, halo * halo, owner, near);
-        for (const std::size_t tile : near) buckets.add(tile, {row | kHaloBit, p.x(), p.y(), p.z()});
-        processed += 1 + near.size();
+        for (const std::size_t tile : near) {
+          if (!mine(tile)) continue;
+          buckets.add(tile, {row | kHaloBit, p.x(), p.y(), p.z()});
+          ++processed_;
+        }
       }
       const KdTree tree(chunk);
       std::vector<Neighbor> found;
@@ -426,15 +577,17 @@ class FileRun {
       }
     });
     buckets.flush_all();
-    for (std::size_t tile = 0; tile < plan.tile_count(); ++tile) tile_paths_.push_back(buckets.path(tile));
-    summary_.processed_per_owned = static_cast<double>(processed) / static_cast<double>(cloud_.point_count);
+    for (std::size_t tile = 0; tile < plan.tile_count(); ++tile) {
+      tile_paths_.push_back(buckets.path(tile));
+      result_paths_.push_back(folder_->file("result-" + std::to_string(tile)));
+    }
+    summary_.processed_per_owned = static_cast<double>(processed_) / static_cast<double>(std::max<std::uint64_t>(owned_, 1));
     return ball_counts;
   }
 
-  [[nodiscard]] const std::vector<std::string>& buckets_paths() const { return tile_paths_; }
-
-  // Pass 4: each tile alone; its owned rows, with their input row, to its result file.
-  void estimate_tiles(const std::vector<std::string>& tile_paths, const detail::CloudContext& context) {
+  // Pass 4: each of this process's tiles alone; its owned rows, with their input row, to its
+  // result file.
+  void estimate_tiles(const detail::CloudContext& context) {
     EstimateOptions tile_options = options_;
     tile_options.tile_points.reset();
     tile_options.log = nullptr;
@@ -442,35 +595,129 @@ class FileRun {
     tile_options.progress = [this](std::string_view, std::size_t, std::size_t) { check_interrupted(); };
     const detail::Report silent(tile_options);
     const ProgressCallback progress = report_.stage("tiles");
-    std::uint64_t edges = 0, borders = 0;
-    for (std::size_t tile = 0; tile < tile_paths.size(); ++tile) {
+    const auto my_tiles = static_cast<std::size_t>(std::count(process_of_tile_.begin(), process_of_tile_.end(), rank_));
+    std::size_t done = 0;
+    for (std::size_t tile = 0; tile < tile_paths_.size(); ++tile) {
+      if (!mine(tile)) continue;
       check_interrupted();
-      const std::string& path = tile_paths[tile];
+      const std::string& path = tile_paths_[tile];
       std::vector<std::uint64_t> owned;
       const Points points = read_tile(path, owned);
       std::error_code ignored;
       std::filesystem::remove(path, ignored);
-      result_paths_.push_back(folder_.file("result-" + std::to_string(tile)));
       if (!owned.empty()) {
         const detail::SpatialCopy sorted = detail::spatial_copy(points);
         Estimates part = detail::estimate_sorted(tile_options, context, sorted.points, sorted.rank, silent);
         const auto own = static_cast<Eigen::Index>(owned.size());
         if (part.edge.size() > 0) {
-          edges += static_cast<std::uint64_t>(part.edge.head(own).sum());
-          borders += static_cast<std::uint64_t>(part.boundary.head(own).sum());
+          edges_ += static_cast<std::uint64_t>(part.edge.head(own).sum());
+          borders_ += static_cast<std::uint64_t>(part.boundary.head(own).sum());
         }
         if (columns_.empty()) columns_ = estimate_columns(part);
         const Eigen::MatrixXd table = estimate_table(points, std::move(part));
-        write_result(result_paths_.back(), owned, table);
+        write_result(result_paths_[tile], owned, table);
       } else {
-        File(open_file(result_paths_.back(), "wb"));
+        File(open_file(result_paths_[tile], "wb"));
       }
-      if (progress) progress(tile + 1, tile_paths.size());
+      if (progress) progress(++done, my_tiles);
     }
-    const auto count = static_cast<double>(cloud_.point_count);
-    if (!options_.normals_only)
-      detail::warn_if_mostly_features(static_cast<double>(edges) / count, static_cast<double>(borders) / count,
-                                      summary_.warnings, report_);
+  }
+
+  // Between passes 4 and 5 of a shared run: every other process's tiles' result files, and what
+  // the merge needs of them (the columns, the flags' counts), to process 0.
+  void exchange() {
+    if (process_count_ == 1) return;
+    std::exception_ptr failure;
+    if (rank_ == 0) {
+      for (int from = 1; from < process_count_; ++from) receive_share(from, failure);
+    } else {
+      try {
+        send_share();
+      } catch (...) {
+        failure = std::current_exception();
+        group_->send(Message(Message::Kind::Failed).bytes());
+      }
+    }
+    group_->agree(failure);
+  }
+
+  void send_share() const {
+    Message header(Message::Kind::Header);
+    for (const std::uint64_t count : {edges_, borders_, processed_, owned_}) header.put(count);
+    header.put(static_cast<std::uint32_t>(columns_.size()));
+    for (const OutputColumn& column : columns_) {
+      header.put(static_cast<char>(column.integer));
+      header.put(static_cast<std::uint32_t>(column.name.size()));
+      header.put_bytes(column.name.data(), column.name.size());
+    }
+    group_->send(header.bytes());
+    std::vector<char> block(kMessageBytes);
+    for (std::size_t tile = 0; tile < result_paths_.size(); ++tile) {
+      if (!mine(tile)) continue;
+      const File file = open_file(result_paths_[tile], "rb");
+      for (;;) {
+        const std::size_t got = std::fread(block.data(), 1, block.size(), file.get());
+        if (got == 0) break;
+        Message rows(Message::Kind::Rows);
+        rows.put_bytes(block.data(), got);
+        group_->send(rows.bytes());
+      }
+      if (std::ferror(file.get())) throw std::runtime_error(result_paths_[tile] + ": cannot read temporary file");
+      group_->send(Message(Message::Kind::TileEnd).bytes());
+    }
+  }
+
+  // Everything process `from` sends, received to the end even after a failure here (its sends
+  // would wait for ever otherwise); the first failure kept in `failure`.
+  void receive_share(int from, std::exception_ptr& failure) {
+    const auto keep = [&] {
+      if (!failure) failure = std::current_exception();
+    };
+    Message header(group_->receive(from));
+    if (header.kind() != Message::Kind::Header) return;  // it failed: its own error comes with agree()
+    try {
+      edges_ += header.get<std::uint64_t>();
+      borders_ += header.get<std::uint64_t>();
+      processed_ += header.get<std::uint64_t>();
+      owned_ += header.get<std::uint64_t>();
+      std::vector<OutputColumn> columns(header.get<std::uint32_t>());
+      for (OutputColumn& column : columns) {
+        column.integer = header.get<char>() != 0;
+        column.name = header.get_string(header.get<std::uint32_t>());
+      }
+      if (columns_.empty()) columns_ = std::move(columns);
+    } catch (...) {
+      keep();
+    }
+    for (std::size_t tile = 0; tile < result_paths_.size(); ++tile) {
+      if (process_of_tile_[tile] != from) continue;
+      File file;
+      try {
+        file = open_file(result_paths_[tile], "wb");
+      } catch (...) {
+        keep();
+      }
+      for (;;) {
+        Message message(group_->receive(from));
+        const Message::Kind kind = message.kind();
+        if (kind == Message::Kind::Failed) return;
+        if (kind == Message::Kind::TileEnd) break;
+        if (!file) continue;
+        try {
+          write_bytes(file.get(), message.rest(), message.rest_size(), result_paths_[tile]);
+        } catch (...) {
+          keep();
+          file.reset();
+        }
+      }
+      if (file) {
+        try {
+          close_file(file, result_paths_[tile]);
+        } catch (...) {
+          keep();
+        }
+      }
+    }
   }
 
   // A tile's points, owned first (their input rows in `owned`, increasing), then its halo.
@@ -555,9 +802,14 @@ class FileRun {
   const std::string& output_;
   const EstimateOptions& options_;
   const FileEstimateOptions& file_options_;
+  const ProcessGroup* const group_;
+  const int rank_, process_count_;
   const detail::Report report_;
-  const TemporaryFolder folder_;
-  const std::string points_path_;
+  std::optional<TemporaryFolder> folder_;
+  std::string points_path_;
+  std::vector<int> process_of_tile_;  //!< the process that estimates each tile
+  // This process's tiles' figures; on process 0, after exchange(), every process's.
+  std::uint64_t owned_ = 0, processed_ = 0, edges_ = 0, borders_ = 0;
   CloudSummary cloud_;
   std::vector<Eigen::Vector3d> probes_;
   std::vector<std::string> tile_paths_, result_paths_;

@@ -240,6 +240,14 @@ void detail::pad_small_tile(Points& points, Eigen::Index own_count, double halo)
   }
 }
 
+std::size_t shared_tile_count(int processes) {
+  const auto process_count = static_cast<std::size_t>(std::max(processes, 1));
+  std::size_t tile_count = 1;
+  while (tile_count < process_count || 4 * ((tile_count + process_count - 1) / process_count) * process_count > 5 * tile_count)
+    tile_count *= 2;
+  return tile_count;
+}
+
 void add_share_warnings(Estimates& estimates, const EstimateOptions& options) {
   detail::warn_if_mostly_features(estimates, detail::Report(options));
 }

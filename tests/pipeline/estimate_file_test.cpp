@@ -2,7 +2,8 @@
 // its output file holds, row by row in input order, the in-core estimates (1e-9 of each column's
 // scale, unit vectors up to sign where they are determined, 0/1 columns identical) for tiles of
 // any size, streamed and whole-read inputs, every output format; an error or an interruption
-// leaves no output and no temporary file.
+// leaves no output and no temporary file. Shared by processes (here threads, ThreadGroup below),
+// the output is the one process's, byte for byte, and a failure on one stops all.
 #include "vcm/errors.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/io/write_point_cloud.h"
@@ -15,11 +16,16 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <barrier>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <string>
+#include <thread>
 
 namespace {
 
@@ -223,6 +229,129 @@ TEST_F(EstimateFile, ErrorsAndInterruptionLeaveNoOutputAndNoTemporaryFiles) {
   EXPECT_THROW((void)vcm::estimate_file(input, path_of("out.ply"), EstimateOptions{}), std::invalid_argument);  // no tile size
   EXPECT_THROW((void)vcm::estimate_file(input, path_of("out.xyz"), options), vcm::OutputError);
   EXPECT_EQ(leftovers({"bad.xyz", "sphere.ply"}), std::vector<std::string>{});
+}
+
+// The processes of a shared run played by threads of this process: the collectives meet at a
+// barrier, the messages go through one queue per sender.
+class ThreadGroup {
+ public:
+  explicit ThreadGroup(int size) : size_(size), barrier_(size), failures_(static_cast<std::size_t>(size)),
+                                   values_(static_cast<std::size_t>(size)), queues_(static_cast<std::size_t>(size)) {}
+
+  class Member final : public vcm::ProcessGroup {
+   public:
+    Member(ThreadGroup& group, int rank) : group_(group), rank_(rank) {}
+    [[nodiscard]] int rank() const override { return rank_; }
+    [[nodiscard]] int size() const override { return group_.size_; }
+    void agree(std::exception_ptr failure) const override {
+      group_.failures_[static_cast<std::size_t>(rank_)] = failure;
+      group_.barrier_.arrive_and_wait();
+      std::exception_ptr first;
+      for (const std::exception_ptr& any : group_.failures_)
+        if (any && !first) first = any;
+      group_.barrier_.arrive_and_wait();  // all have read before the next step writes
+      if (first) std::rethrow_exception(first);
+    }
+    [[nodiscard]] bool same_everywhere(std::uint64_t value) const override {
+      group_.values_[static_cast<std::size_t>(rank_)] = value;
+      group_.barrier_.arrive_and_wait();
+      const bool same = std::all_of(group_.values_.begin(), group_.values_.end(), [&](std::uint64_t v) { return v == value; });
+      group_.barrier_.arrive_and_wait();
+      return same;
+    }
+    void send(const std::vector<char>& message) const override {
+      const std::lock_guard lock(group_.mutex_);
+      group_.queues_[static_cast<std::size_t>(rank_)].push_back(message);
+      group_.arrived_.notify_all();
+    }
+    [[nodiscard]] std::vector<char> receive(int from) const override {
+      std::unique_lock lock(group_.mutex_);
+      auto& queue = group_.queues_[static_cast<std::size_t>(from)];
+      group_.arrived_.wait(lock, [&] { return !queue.empty(); });
+      std::vector<char> message = std::move(queue.front());
+      queue.pop_front();
+      return message;
+    }
+
+   private:
+    ThreadGroup& group_;
+    int rank_;
+  };
+
+  // Runs run(member) on `size` threads at once; the exceptions each thread's call threw.
+  std::vector<std::exception_ptr> run(const std::function<void(const Member&)>& body) {
+    std::vector<std::exception_ptr> thrown(static_cast<std::size_t>(size_));
+    std::vector<std::thread> threads;
+    for (int rank = 0; rank < size_; ++rank)
+      threads.emplace_back([&, rank] {
+        const Member member(*this, rank);
+        try {
+          body(member);
+        } catch (...) {
+          thrown[static_cast<std::size_t>(rank)] = std::current_exception();
+        }
+      });
+    for (std::thread& thread : threads) thread.join();
+    return thrown;
+  }
+
+ private:
+  int size_;
+  std::barrier<> barrier_;
+  std::vector<std::exception_ptr> failures_;
+  std::vector<std::uint64_t> values_;
+  std::mutex mutex_;
+  std::condition_variable arrived_;
+  std::vector<std::deque<std::vector<char>>> queues_;
+};
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(EstimateFile, SharedByProcessesGivesTheOneProcessBytes) {
+  const Points points = vcm::sample_shape(vcm::Shape::Cube, 6000, {.noise = 0.01, .seed = 5}).positions;
+  const std::string input = write_cloud(path_of("cube.ply"), points);
+  EstimateOptions options;
+  options.tile_points = 800;
+  options.threads = 1;
+  (void)vcm::estimate_file(input, path_of("one.ply"), options, {.chunk_points = 1000});
+  for (const int processes : {2, 3}) {
+    ThreadGroup group(processes);
+    const std::string output = path_of("shared" + std::to_string(processes) + ".ply");
+    const auto thrown = group.run([&](const ThreadGroup::Member& member) {
+      vcm::FileEstimateOptions file_options{.chunk_points = 1000};
+      file_options.processes = &member;
+      const vcm::FileEstimateSummary summary = vcm::estimate_file(input, output, options, file_options);
+      if (member.rank() == 0) EXPECT_EQ(summary.point_count, 6000u);
+    });
+    for (const std::exception_ptr& any : thrown) EXPECT_FALSE(any) << processes << " processes";
+    EXPECT_EQ(file_bytes(path_of("one.ply")), file_bytes(output)) << processes << " processes";
+  }
+  EXPECT_EQ(leftovers({"cube.ply", "one.ply", "shared2.ply", "shared3.ply"}), std::vector<std::string>{});
+}
+
+TEST_F(EstimateFile, SharedByProcessesAFailureOnOneStopsAll) {
+  const Points points = vcm::sample_shape(vcm::Shape::Sphere, 4000, {.seed = 3}).positions;
+  const std::string input = write_cloud(path_of("sphere.ply"), points);
+  EstimateOptions options;
+  options.tile_points = 500;
+  options.threads = 1;
+  ThreadGroup group(2);
+  const auto thrown = group.run([&](const ThreadGroup::Member& member) {
+    int polls = 0;
+    vcm::FileEstimateOptions file_options{.chunk_points = 500};
+    // Past the three passes over the 8 chunks: within its tiles, while process 0 estimates its own.
+    if (member.rank() == 1) file_options.interrupted = [&] { return ++polls > 30; };
+    file_options.processes = &member;
+    (void)vcm::estimate_file(input, path_of("out.ply"), options, file_options);
+  });
+  for (const std::exception_ptr& any : thrown) {
+    ASSERT_TRUE(any);
+    EXPECT_THROW(std::rethrow_exception(any), vcm::Interrupted);
+  }
+  EXPECT_EQ(leftovers({"sphere.ply"}), std::vector<std::string>{});
 }
 
 }  // namespace

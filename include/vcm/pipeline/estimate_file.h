@@ -21,17 +21,44 @@
 //   5. the tiles' rows are merged by input row into the output, which is written through a
 //      temporary name and renamed at the end (PointCloudWriter).
 // The temporary folder is removed on success, on error and on interruption.
+//
+// Shared by K processes (FileEstimateOptions::processes; the CLI's `mpirun`, docs/scale.md):
+// every process makes passes 1 to 3 over the whole input (the count, the sample, the radii and
+// the tile plan are then the same everywhere), but buckets and keeps only the points of its own
+// tiles and their halos (the tiles dealt by sample count, deterministically); each estimates its
+// tiles, sends their rows to process 0, which merges every tile's rows into the output. A
+// process's memory is then one tile's, and its temporary disk the binary copy plus its tiles.
 #pragma once
 
 #include "vcm/io/write_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace vcm {
+
+/// The processes that share one estimate_file() run, as it needs them (the CLI implements it over
+/// MPI). Every process calls agree() and same_everywhere() at the same steps, in the same order;
+/// send() is called by processes 1..size()-1 only, receive() by process 0 only.
+class ProcessGroup {
+ public:
+  virtual ~ProcessGroup() = default;
+  [[nodiscard]] virtual int rank() const = 0;
+  [[nodiscard]] virtual int size() const = 0;
+  /// Collective, at the end of each step: returns if no process failed (`failure` empty on
+  /// every one); else throws, on every process, the lowest failing process's error.
+  virtual void agree(std::exception_ptr failure) const = 0;
+  /// Collective: whether every process passed the same value.
+  [[nodiscard]] virtual bool same_everywhere(std::uint64_t value) const = 0;
+  /// From this process to process 0, in order.
+  virtual void send(const std::vector<char>& message) const = 0;
+  /// On process 0: the next message that process `from` sent.
+  [[nodiscard]] virtual std::vector<char> receive(int from) const = 0;
+};
 
 /// How estimate_file() runs.
 struct FileEstimateOptions {
@@ -40,14 +67,20 @@ struct FileEstimateOptions {
   std::size_t buffer_bytes = 64 << 20;  //!< the tiles' write buffers together, and the merge's read buffers
   WriteOptions write;                 //!< the output's encoding
   std::function<bool()> interrupted;  //!< polled between chunks, tiles and within stages; true stops the run
+  /// Several processes share the run (nullptr: this one alone), which makes the tiles of one
+  /// process: fewer tiles than processes leave some idle (tiles.h: shared_tile_count() says
+  /// how many share well). Only process 0 writes the
+  /// output; on the others `output` only names the format. A process other than 0 whose
+  /// temp_dir is "" and whose machine lacks the output's folder uses the system's temporary folder.
+  const ProcessGroup* processes = nullptr;
 };
 
 /// What estimate_file() did.
 struct FileEstimateSummary {
   std::uint64_t point_count = 0;
-  std::size_t tile_count = 0;
+  std::size_t tile_count = 0;         //!< all the processes' tiles
   double halo = 0.0;                  //!< the halo width
-  double processed_per_owned = 0.0;   //!< points processed (owned + halo) per point owned
+  double processed_per_owned = 0.0;   //!< points processed (owned + halo) per point owned, all the processes' tiles
   double offset_radius = 0.0, convolution_radius = 0.0;
   std::vector<std::string> warnings;  //!< as estimate() gives them
 };

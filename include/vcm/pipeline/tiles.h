@@ -70,6 +70,12 @@ struct Tile {
 [[nodiscard]] Estimates estimate_tiles(const Points& points, const std::vector<Tile>& tiles, const EstimateOptions& options,
                                        const std::vector<std::size_t>& selected);
 
+/// The fewest tiles that `processes` processes share within 25% of an even share each, when the
+/// tiles are of about equal load: a power of two, as splits into halves make them; `processes`
+/// for a power of two, 8 for 3, at most 8 × processes (ceil(P / K) K <= P + K <= 1.25 P once
+/// P >= 4K). 1 for one process.
+[[nodiscard]] std::size_t shared_tile_count(int processes);
+
 /// The warnings estimate() gives on the whole cloud's flags (most points edges, or most on an open
 /// border: radii that do not fit the cloud), for estimates put together from the shares of the
 /// tiles, which estimate_tiles(..., selected) leaves out: added to estimates.warnings, each sent
