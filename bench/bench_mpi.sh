@@ -10,8 +10,10 @@
 #   in core     vcm estimate CLOUD -o OUT.ply --threads 1
 #   tiled       the same with --tile-points T, T the tile size the shared run picks (its stderr)
 #   mpirun -np  mpirun -np PROCESSES vcm estimate CLOUD -o OUT.ply --threads 1
-# and the ratios in core / mpirun and tiled / mpirun (the target: 1.5 or more at K = 2); the
-# shared output is checked against the tiled one byte for byte. Every process reads the whole
+#   streamed    vcm estimate CLOUD -o OUT.ply --threads 1 --out-of-core --tile-points T
+#   mpirun streamed  the same under mpirun -np PROCESSES (each process keeps only its own tiles)
+# and the ratios in core / mpirun and tiled / mpirun (the target: 1.5 or more at K = 2), streamed
+# / mpirun streamed; each shared output is checked against its one-process run byte for byte. Every process reads the whole
 # file, so the reading is in each time. The 1-minute load average is printed before each run: on
 # a shared machine compare runs side by side.
 #
@@ -57,20 +59,27 @@ tile_points=$(sed -n 's/.* tiles of at most \([0-9]*\) points.*/\1/p' "$work_dir
 [ -n "$tile_points" ] || { echo "bench_mpi: the shared run made one tile:" >&2; cat "$work_dir/last.log" >&2; exit 1; }
 grep '^\[vcm\] .* processes: ' "$work_dir/last.log"
 
-in_core=() tiled=() shared=()
+in_core=() tiled=() shared=() streamed=() shared_streamed=()
 for ((run = 1; run <= runs; ++run)); do
   echo "run $run: load $(load)"
   in_core+=("$(seconds_of "$vcm_program" estimate "$cloud" -o "$work_dir/in_core.ply" --threads 1)")
   tiled+=("$(seconds_of "$vcm_program" estimate "$cloud" -o "$work_dir/tiled.ply" --threads 1 --tile-points "$tile_points")")
   shared+=("$(seconds_of "${launcher[@]}" "$vcm_program" estimate "$cloud" -o "$work_dir/shared.ply" --threads 1)")
-  echo "  in core ${in_core[-1]} s, tiled ${tiled[-1]} s, mpirun -np $processes ${shared[-1]} s"
+  streamed+=("$(seconds_of "$vcm_program" estimate "$cloud" -o "$work_dir/streamed.ply" --threads 1 --out-of-core --tile-points "$tile_points")")
+  shared_streamed+=("$(seconds_of "${launcher[@]}" "$vcm_program" estimate "$cloud" -o "$work_dir/shared_streamed.ply" --threads 1 --out-of-core --tile-points "$tile_points")")
+  echo "  in core ${in_core[-1]} s, tiled ${tiled[-1]} s, mpirun -np $processes ${shared[-1]} s, streamed ${streamed[-1]} s, mpirun -np $processes streamed ${shared_streamed[-1]} s"
 done
 cmp "$work_dir/tiled.ply" "$work_dir/shared.ply" || { echo "bench_mpi: the shared output differs from the tiled one" >&2; exit 1; }
+cmp "$work_dir/streamed.ply" "$work_dir/shared_streamed.ply" || { echo "bench_mpi: the streamed shared output differs from one process's" >&2; exit 1; }
 
 median_in_core=$(median "${in_core[@]}") median_tiled=$(median "${tiled[@]}") median_shared=$(median "${shared[@]}")
 printf '%s points, --threads 1, median of %d (load now %s)\n' "$points" "$runs" "$(load)"
 printf '  one process, in core            %8.2f s\n' "$median_in_core"
 printf '  one process, --tile-points %-6s %7.2f s\n' "$tile_points" "$median_tiled"
 printf '  mpirun -np %-2s                   %8.2f s   (same bytes as the tiled run)\n' "$processes" "$median_shared"
+median_streamed=$(median "${streamed[@]}") median_shared_streamed=$(median "${shared_streamed[@]}")
+printf '  one process, --out-of-core     %8.2f s\n' "$median_streamed"
+printf '  mpirun -np %-2s --out-of-core     %8.2f s   (same bytes as the one-process --out-of-core run)\n' "$processes" "$median_shared_streamed"
 awk -v in_core="$median_in_core" -v tiled="$median_tiled" -v shared="$median_shared" \
-  'BEGIN { printf "  speed-up: %.2fx over in core, %.2fx over tiled\n", in_core / shared, tiled / shared }'
+  -v streamed="$median_streamed" -v shared_streamed="$median_shared_streamed" \
+  'BEGIN { printf "  speed-up: %.2fx over in core, %.2fx over tiled; streamed %.2fx over one process streamed, %.2fx over in core\n", in_core / shared, tiled / shared, streamed / shared_streamed, in_core / shared_streamed }'

@@ -118,6 +118,10 @@ void add_tile_options(CLI::App& command, EstimateSettings& settings) {
                      "Folder for the temporary files of an out-of-core run (default: the output's folder); removed at "
                      "the end, on error and on Ctrl-C")
       ->check(CLI::ExistingDirectory);
+  command.add_option("--tiles-at-once", settings.tiles_at_once,
+                     "Out of core: estimate K tiles at the same time, sharing the threads (memory: K tiles'; "
+                     "default: as the memory plan decides, printed)")
+      ->check(CLI::Range(1, 64));
 }
 
 EstimateOptions library_options(const EstimateSettings& settings) {

@@ -38,6 +38,7 @@ struct EstimateSettings {
   std::string max_memory;           //!< --max-memory SIZE; empty = against the available memory
   bool out_of_core = false;         //!< --out-of-core: stream through --temp-dir whatever the size
   std::string temp_dir;             //!< --temp-dir DIR; empty = the output's folder
+  int tiles_at_once = 0;            //!< --tiles-at-once K (out of core); 0 = as the memory plan decides
 };
 
 /// Registers the INPUT positional and -o,--output, as every cloud-to-cloud subcommand takes them.

@@ -33,6 +33,7 @@ struct MemoryPlan {
   std::optional<std::size_t> tile_points;  //!< Tiles, OutOfCore: the most points a tile owns
   std::size_t chunk_points = 0;            //!< OutOfCore: points per chunk of its passes
   std::size_t buffer_bytes = 0;            //!< OutOfCore: its bucket and merge buffers, each
+  std::size_t tiles_at_once = 1;           //!< OutOfCore: tiles estimated at the same time
   std::string report;                      //!< the line the CLI prints: the choice and why
 };
 

@@ -342,6 +342,7 @@ int estimate_streamed_across_processes(const MpiSession& session, const std::str
   file_options.temp_dir = settings.temp_dir;
   file_options.chunk_points = plan.chunk_points;
   file_options.buffer_bytes = plan.buffer_bytes;
+  file_options.tiles_at_once = settings.tiles_at_once > 0 ? static_cast<std::size_t>(settings.tiles_at_once) : plan.tiles_at_once;
   file_options.write = {.ascii = settings.ascii};
   file_options.interrupted = [] { return InterruptHandler::interrupted(); };
   file_options.processes = &group;

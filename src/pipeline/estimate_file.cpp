@@ -13,8 +13,10 @@
 #include "vcm/spatial/kd_tree.h"
 
 #include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +24,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <optional>
 #include <queue>
@@ -595,32 +598,71 @@ class FileRun {
     tile_options.progress = [this](std::string_view, std::size_t, std::size_t) { check_interrupted(); };
     const detail::Report silent(tile_options);
     const ProgressCallback progress = report_.stage("tiles");
-    const auto my_tiles = static_cast<std::size_t>(std::count(process_of_tile_.begin(), process_of_tile_.end(), rank_));
-    std::size_t done = 0;
-    for (std::size_t tile = 0; tile < tile_paths_.size(); ++tile) {
-      if (!mine(tile)) continue;
-      check_interrupted();
-      const std::string& path = tile_paths_[tile];
-      std::vector<std::uint64_t> owned;
-      const Points points = read_tile(path, owned);
-      std::error_code ignored;
-      std::filesystem::remove(path, ignored);
-      if (!owned.empty()) {
-        const detail::SpatialCopy sorted = detail::spatial_copy(points);
-        Estimates part = detail::estimate_sorted(tile_options, context, sorted.points, sorted.rank, silent);
-        const auto own = static_cast<Eigen::Index>(owned.size());
-        if (part.edge.size() > 0) {
-          edges_ += static_cast<std::uint64_t>(part.edge.head(own).sum());
-          borders_ += static_cast<std::uint64_t>(part.boundary.head(own).sum());
-        }
-        if (columns_.empty()) columns_ = estimate_columns(part);
-        const Eigen::MatrixXd table = estimate_table(points, std::move(part));
-        write_result(result_paths_[tile], owned, table);
-      } else {
-        File(open_file(result_paths_[tile], "wb"));
+    std::vector<std::size_t> my_tiles;
+    for (std::size_t tile = 0; tile < tile_paths_.size(); ++tile)
+      if (mine(tile)) my_tiles.push_back(tile);
+    // Several tiles at once share the threads (each tile's stages are parallel loops in the same
+    // arena): what one tile leaves idle (its reading, its serial parts) another fills.
+    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<bool> failed{false};
+    std::mutex mutex;  // columns_, edges_, borders_, the progress line
+    const auto work = [&] {
+      for (std::size_t k = next++; k < my_tiles.size() && !failed; k = next++) {
+        estimate_tile(my_tiles[k], tile_options, context, silent, mutex);
+        const std::lock_guard lock(mutex);
+        if (progress) progress(++done, my_tiles.size());
       }
-      if (progress) progress(++done, my_tiles);
+    };
+    const std::size_t at_once = std::clamp<std::size_t>(file_options_.tiles_at_once, 1, std::max<std::size_t>(my_tiles.size(), 1));
+    tbb::task_group others;
+    for (std::size_t k = 1; k < at_once; ++k)
+      others.run([&] {
+        try {
+          work();
+        } catch (...) {
+          failed = true;
+          throw;
+        }
+      });
+    try {
+      work();
+    } catch (...) {
+      failed = true;
+      try {
+        others.wait();
+      } catch (...) {  // the first failure is the one to report
+      }
+      throw;
     }
+    others.wait();
+  }
+
+  // One tile: its points read, estimated alone, its owned rows written to its result file.
+  void estimate_tile(std::size_t tile, const EstimateOptions& tile_options, const detail::CloudContext& context,
+                     const detail::Report& silent, std::mutex& mutex) {
+    check_interrupted();
+    const std::string& path = tile_paths_[tile];
+    std::vector<std::uint64_t> owned;
+    const Points points = read_tile(path, owned);
+    std::error_code ignored;
+    std::filesystem::remove(path, ignored);
+    if (owned.empty()) {
+      File(open_file(result_paths_[tile], "wb"));
+      return;
+    }
+    const detail::SpatialCopy sorted = detail::spatial_copy(points);
+    Estimates part = detail::estimate_sorted(tile_options, context, sorted.points, sorted.rank, silent);
+    const auto own = static_cast<Eigen::Index>(owned.size());
+    {
+      const std::lock_guard lock(mutex);
+      if (part.edge.size() > 0) {
+        edges_ += static_cast<std::uint64_t>(part.edge.head(own).sum());
+        borders_ += static_cast<std::uint64_t>(part.boundary.head(own).sum());
+      }
+      if (columns_.empty()) columns_ = estimate_columns(part);
+    }
+    const Eigen::MatrixXd table = estimate_table(points, std::move(part));
+    write_result(result_paths_[tile], owned, table);
   }
 
   // Between passes 4 and 5 of a shared run: every other process's tiles' result files, and what

@@ -65,6 +65,7 @@ struct FileEstimateOptions {
   std::string temp_dir;               //!< where the run's temporary folder goes; "" = the output's folder
   std::size_t chunk_points = 1 << 20;  //!< points per chunk of each pass (24 bytes each, plus a k-d tree)
   std::size_t buffer_bytes = 64 << 20;  //!< the tiles' write buffers together, and the merge's read buffers
+  std::size_t tiles_at_once = 1;      //!< tiles estimated at the same time, sharing the threads (memory: that many tiles')
   WriteOptions write;                 //!< the output's encoding
   std::function<bool()> interrupted;  //!< polled between chunks, tiles and within stages; true stops the run
   /// Several processes share the run (nullptr: this one alone), which makes the tiles of one
