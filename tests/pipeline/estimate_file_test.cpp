@@ -310,13 +310,16 @@ std::string file_bytes(const std::string& path) {
   return {std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>()};
 }
 
-TEST_F(EstimateFile, SharedByProcessesGivesTheOneProcessBytes) {
+TEST_F(EstimateFile, SharedByProcessesOrTilesAtOnceGiveTheOneProcessBytes) {
   const Points points = vcm::sample_shape(vcm::Shape::Cube, 6000, {.noise = 0.01, .seed = 5}).positions;
   const std::string input = write_cloud(path_of("cube.ply"), points);
   EstimateOptions options;
   options.tile_points = 800;
   options.threads = 1;
   (void)vcm::estimate_file(input, path_of("one.ply"), options, {.chunk_points = 1000});
+  // Several tiles at once in one process: the same tiles, the same bytes.
+  (void)vcm::estimate_file(input, path_of("at_once.ply"), options, {.chunk_points = 1000, .tiles_at_once = 3});
+  EXPECT_EQ(file_bytes(path_of("one.ply")), file_bytes(path_of("at_once.ply")));
   for (const int processes : {2, 3}) {
     ThreadGroup group(processes);
     const std::string output = path_of("shared" + std::to_string(processes) + ".ply");
@@ -329,7 +332,7 @@ TEST_F(EstimateFile, SharedByProcessesGivesTheOneProcessBytes) {
     for (const std::exception_ptr& any : thrown) EXPECT_FALSE(any) << processes << " processes";
     EXPECT_EQ(file_bytes(path_of("one.ply")), file_bytes(output)) << processes << " processes";
   }
-  EXPECT_EQ(leftovers({"cube.ply", "one.ply", "shared2.ply", "shared3.ply"}), std::vector<std::string>{});
+  EXPECT_EQ(leftovers({"cube.ply", "one.ply", "at_once.ply", "shared2.ply", "shared3.ply"}), std::vector<std::string>{});
 }
 
 TEST_F(EstimateFile, SharedByProcessesAFailureOnOneStopsAll) {
