@@ -368,7 +368,7 @@ PYBIND11_MODULE(vcm, module) {
       },
       R"doc(vcm.estimate from a file to a file, out of core, as `vcm estimate --out-of-core`.
 
-The input (binary PLY, LAS, XYZ/TXT, CSV, binary PCD are streamed; the others read whole) is
+The input (PLY, LAS, XYZ/TXT, CSV, binary PCD are streamed; the others read whole) is
 parsed into a temporary folder (temp_dir, default the output's folder), cut into tiles of at most
 tile_points points (default 2,000,000: about 1.8 GB of working set) with exact halos, each tile
 estimated alone, and the rows merged in input order into output (.ply, .csv, .pcd or .las), which

@@ -70,7 +70,7 @@ std::optional<MemoryPlan> streaming_plan(const EstimateSettings& settings, const
   const std::optional<std::uint64_t> count = streamed_point_count(input);
   if (!count) {
     if (settings.out_of_core)
-      throw std::invalid_argument("--out-of-core reads binary PLY (vertices without list properties), LAS, XYZ/TXT, CSV and binary PCD; " +
+      throw std::invalid_argument("--out-of-core reads PLY (binary: without list properties before or in the vertices), LAS, XYZ/TXT, CSV and binary PCD; " +
                                   input + " is read whole: convert it first, e.g. vcm estimate on a .ply copy");
     return std::nullopt;
   }

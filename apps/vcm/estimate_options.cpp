@@ -113,7 +113,7 @@ void add_tile_options(CLI::App& command, EstimateSettings& settings) {
       ->excludes(tile_points);
   command.add_flag("--out-of-core", settings.out_of_core,
                    "Stream the cloud through files in --temp-dir whatever its size: only a tile and a chunk in memory "
-                   "(binary PLY, LAS, XYZ/TXT, CSV, binary PCD input; --max-memory or --tile-points sizes the tiles)");
+                   "(PLY, LAS, XYZ/TXT, CSV, binary PCD input; --max-memory or --tile-points sizes the tiles)");
   command.add_option("--temp-dir", settings.temp_dir,
                      "Folder for the temporary files of an out-of-core run (default: the output's folder); removed at "
                      "the end, on error and on Ctrl-C")

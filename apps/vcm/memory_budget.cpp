@@ -151,7 +151,7 @@ MemoryPlan plan_memory(std::size_t point_count, std::optional<std::uint64_t> bud
   const double least = whole_cloud + kTileBytesPerPoint * kHaloAllowance * static_cast<double>(kSmallestTile);
   const std::string message = std::to_string(point_count) + " points need about " + memory_text(whole_cloud) +
                               " for their coordinates and estimates, which stay in memory with this input format "
-                              "(out of core reads binary PLY, LAS, XYZ, CSV and binary PCD), plus tiles of at least " +
+                              "(out of core reads PLY without lists before the vertices, LAS, XYZ, CSV and binary PCD), plus tiles of at least " +
                               std::to_string(kSmallestTile) + " points: about " + memory_text(least) + " in all";
   if (given) throw std::invalid_argument("--max-memory " + memory_text(limit) + " is too small: " + message);
   plan.report = "memory: " + message + ", more than " + budget_text + "; running in one piece anyway";

@@ -308,8 +308,8 @@ Outcome plan_streamed_run(const MpiSession& session, const std::string& input, c
     if (session.rank() == 0) check_cloud_output_path("--output", output);
     const std::optional<std::uint64_t> count = streamed_point_count(input);
     if (!count)
-      throw std::invalid_argument("mpirun with --out-of-core or --max-memory streams the input: binary PLY (vertices without "
-                                  "list properties), LAS, XYZ/TXT, CSV and binary PCD; " + input + " is read whole: convert it first");
+      throw std::invalid_argument("mpirun with --out-of-core or --max-memory streams the input: PLY (binary: without list "
+                                  "properties before or in the vertices), LAS, XYZ/TXT, CSV and binary PCD; " + input + " is read whole: convert it first");
     plan = plan_out_of_core(*count, budget, source);
     // Enough tiles for every process (default_tile_points' rule), unless --tile-points is given.
     const std::size_t shared = shared_tile_count(session.size());

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <optional>
 
 namespace vcm::detail {
@@ -200,6 +201,7 @@ class TokenCursor {
   }
   [[nodiscard]] std::size_t line() const { return line_; }
   [[nodiscard]] std::size_t remaining() const { return text_.size() - offset_; }
+  [[nodiscard]] std::size_t offset() const { return offset_; }
 
  private:
   std::string_view text_;
@@ -207,9 +209,13 @@ class TokenCursor {
   std::size_t line_;
 };
 
-/// Reads ASCII elements up to and including the vertex element.
-PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std::string_view bytes,
-                           const PlyElement& vertex, const VertexColumns& columns) {
+/// Walks the ASCII elements up to and including the vertex element, checking every token as
+/// read_ply() does: begin_vertex(bytes left) when the vertex element starts, value(item, column,
+/// v) for each scalar vertex value, vertex_done(position, bytes of the body read) after each
+/// vertex's coordinates are checked.
+template <class BeginVertex, class Value, class VertexDone>
+void walk_ascii_body(const std::string& file, const PlyHeader& header, std::string_view bytes, const PlyElement& vertex,
+                     const VertexColumns& columns, BeginVertex&& begin_vertex, Value&& value_of, VertexDone&& vertex_done) {
   TokenCursor tokens(bytes.substr(header.body_offset), header.body_first_line);
   std::string_view token;
   for (const PlyElement& element : header.elements) {
@@ -217,15 +223,7 @@ PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std
     // An element without properties holds no tokens, whatever its count: walking it item by item
     // would spin through a forged count of 2^64 - 1 (the vertex element always has x y z).
     if (element.properties.empty()) continue;
-    std::optional<PointCloudBuilder> builder;
-    if (is_vertex) {
-      // Each value takes a character and a separator: k complete vertices of n values need
-      // 2kn - 1 bytes, so k <= (remaining + 1) / 2n; one more row for a partial vertex.
-      const std::size_t values_per_vertex = std::max<std::size_t>(1, element.properties.size());
-      const std::uint64_t fitting = (tokens.remaining() + 1) / (2 * values_per_vertex);
-      builder.emplace(columns.names, columns.xyz,
-                      std::min<std::uint64_t>(element.count, fitting + 1));
-    }
+    if (is_vertex) begin_vertex(tokens.remaining());
     std::array<double, 3> position{};
     for (std::uint64_t item = 0; item < element.count; ++item) {
       for (std::size_t index = 0; index < element.properties.size(); ++index) {
@@ -238,7 +236,7 @@ PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std
         }
         if (!property.is_list) {
           const std::size_t column = columns.column_of_property[index];
-          builder->set(item, column, value);
+          value_of(item, column, value);
           for (std::size_t axis = 0; axis < 3; ++axis) {
             if (columns.xyz[axis] == column) position[axis] = value;
           }
@@ -256,16 +254,33 @@ PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std
       for (const double coordinate : position) {
         check_coordinate(file, tokens.line(), "", coordinate);
       }
+      vertex_done(position, header.body_offset + tokens.offset());
     }
-    if (is_vertex) return builder->finish(file, element.count);
+    if (is_vertex) return;
   }
   throw_input_error(file, 0, "no vertex element in the header");  // not reached: checked before
 }
 
-}  // namespace
+/// Reads ASCII elements up to and including the vertex element.
+PointCloud read_ascii_body(const std::string& file, const PlyHeader& header, std::string_view bytes,
+                           const PlyElement& vertex, const VertexColumns& columns) {
+  std::optional<PointCloudBuilder> builder;
+  walk_ascii_body(
+      file, header, bytes, vertex, columns,
+      [&](std::size_t remaining) {
+        // Each value takes a character and a separator: k complete vertices of n values need
+        // 2kn - 1 bytes, so k <= (remaining + 1) / 2n; one more row for a partial vertex.
+        const std::size_t values_per_vertex = std::max<std::size_t>(1, vertex.properties.size());
+        const std::uint64_t fitting = (remaining + 1) / (2 * values_per_vertex);
+        builder.emplace(columns.names, columns.xyz, std::min<std::uint64_t>(vertex.count, fitting + 1));
+      },
+      [&](std::uint64_t item, std::size_t column, double value) { builder->set(item, column, value); },
+      [](const std::array<double, 3>&, std::size_t) {});
+  return builder->finish(file, vertex.count);
+}
 
-PointCloud read_ply(const std::string& file, std::string_view bytes) {
-  const PlyHeader header = parse_ply_header(file, bytes);
+// The one vertex element, as read_ply() requires it.
+const PlyElement& vertex_element(const std::string& file, const PlyHeader& header) {
   const PlyElement* vertex = nullptr;
   for (const PlyElement& element : header.elements) {
     if (element.name != "vertex") continue;
@@ -273,12 +288,30 @@ PointCloud read_ply(const std::string& file, std::string_view bytes) {
     vertex = &element;
   }
   if (vertex == nullptr) throw_input_error(file, 0, "no vertex element in the header");
+  return *vertex;
+}
 
-  const VertexColumns columns = vertex_columns(file, *vertex);
+}  // namespace
+
+PointCloud read_ply(const std::string& file, std::string_view bytes) {
+  const PlyHeader header = parse_ply_header(file, bytes);
+  const PlyElement& vertex = vertex_element(file, header);
+  const VertexColumns columns = vertex_columns(file, vertex);
   if (header.format == PlyFormat::Ascii) {
-    return read_ascii_body(file, header, bytes, *vertex, columns);
+    return read_ascii_body(file, header, bytes, vertex, columns);
   }
-  return read_binary_body(file, header, bytes, *vertex, columns);
+  return read_binary_body(file, header, bytes, vertex, columns);
+}
+
+bool for_each_ascii_ply_position(const std::string& file, std::string_view bytes,
+                                 const std::function<void(const std::array<double, 3>&, std::size_t)>& visit) {
+  const PlyHeader header = parse_ply_header(file, bytes);
+  if (header.format != PlyFormat::Ascii) return false;
+  const PlyElement& vertex = vertex_element(file, header);
+  const VertexColumns columns = vertex_columns(file, vertex);
+  walk_ascii_body(
+      file, header, bytes, vertex, columns, [](std::size_t) {}, [](std::uint64_t, std::size_t, double) {}, visit);
+  return true;
 }
 
 std::array<double, 3> PlyVertexRecords::position(std::string_view bytes, std::uint64_t index) const {

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,5 +44,13 @@ struct PlyVertexRecords {
 /// @throws InputError as read_ply() does for the header, and "file: truncated binary body:
 ///         expected 1000 vertices, file ends after 412"
 [[nodiscard]] std::optional<PlyVertexRecords> ply_vertex_records(const std::string& file, std::string_view bytes);
+
+/// An ASCII PLY's vertex positions in file order, each with the bytes of the file read so far
+/// (for a reader that hands the pages back), checked and with the messages of read_ply(), the
+/// count's ("no points", "3 points, at least 4 are needed") left to the caller. False, having
+/// visited nothing, for a binary PLY.
+/// @throws InputError as read_ply() does
+bool for_each_ascii_ply_position(const std::string& file, std::string_view bytes,
+                                 const std::function<void(const std::array<double, 3>&, std::size_t)>& visit);
 
 }  // namespace vcm::detail

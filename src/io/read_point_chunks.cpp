@@ -148,6 +148,10 @@ std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows,
     default: break;
   }
   if (const auto records = detail::ply_vertex_records(path, mapped.view())) return stream_ply(path, mapped, *records, sink);
+  if (detail::for_each_ascii_ply_position(path, mapped.view(), [&](const std::array<double, 3>& p, std::size_t parsed) {
+        sink.add(p[0], p[1], p[2], parsed);
+      }))
+    return sink.finish();
   ChunkSink whole(path, chunk_rows, consume, nullptr);
   return read_whole(path, whole);
 }
@@ -162,8 +166,13 @@ std::optional<std::uint64_t> streamed_point_count(const std::string& path) {
     return header.encoding == detail::PcdEncoding::Binary ? std::optional(header.points) : std::nullopt;
   }
   if (format == detail::InputFormat::Ply) {
-    const auto records = detail::ply_vertex_records(path, mapped.view());
-    return records ? std::optional(records->count) : std::nullopt;
+    if (const auto records = detail::ply_vertex_records(path, mapped.view())) return records->count;
+    // ASCII: the header's count (the plan's; the reading checks it against the body).
+    const detail::PlyHeader header = detail::parse_ply_header(path, mapped.view());
+    if (header.format != detail::PlyFormat::Ascii) return std::nullopt;
+    for (const detail::PlyElement& element : header.elements)
+      if (element.name == "vertex") return element.count;
+    return std::nullopt;
   }
   // A line per point at most, the last one perhaps without its '\n'.
   constexpr std::size_t kStep = std::size_t{64} << 20;

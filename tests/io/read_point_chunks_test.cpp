@@ -104,7 +104,7 @@ TEST_F(ReadPointChunks, StreamedAndWholeReadFormatsGiveTheReadersPositions) {
   EXPECT_EQ(vcm::streamed_point_count(path_of("cloud.las")), 2500u);
   EXPECT_GE(vcm::streamed_point_count(path_of("normals.xyz")).value_or(0), 2500u);
   EXPECT_GE(vcm::streamed_point_count(path_of("cloud.csv")).value_or(0), 2500u);
-  EXPECT_EQ(vcm::streamed_point_count(path_of("ascii.ply")), std::nullopt);
+  EXPECT_EQ(vcm::streamed_point_count(path_of("ascii.ply")), 2500u);
   EXPECT_EQ(vcm::streamed_point_count(path_of("cloud.pcd")), 2500u);
   EXPECT_EQ(read_in_chunks(path_of("nan.pcd"), 100).rows(), 2250);
   EXPECT_EQ(vcm::streamed_point_count(path_of("ascii.pcd")), std::nullopt);
@@ -130,6 +130,13 @@ TEST_F(ReadPointChunks, BinaryPlyWithFixedElementsBeforeTheVerticesAndBigEndianF
                         "property uchar flag\nproperty float z\nproperty float y\nproperty float x\nend_header\n" + body);
   expect_same_positions(path_of("big.ply"));
   EXPECT_EQ(vcm::streamed_point_count(path_of("big.ply")), 5u);
+  // ASCII, a face element (lists) before the vertices, values spread across lines.
+  write_file("faces_first.ply", "ply\nformat ascii 1.0\nelement face 2\nproperty list uchar int vertex_indices\n"
+                                "element vertex 5\nproperty float x\nproperty uchar flag\nproperty float y\nproperty float z\n"
+                                "end_header\n3 0 1 2\n3 1 2\n4\n0 1 2 3 4\n1.5 0 2 3\n2 1 -1\n 4\n5 0 6 7 9 0 10 11\n");
+  expect_same_positions(path_of("faces_first.ply"));
+  EXPECT_EQ(vcm::streamed_point_count(path_of("faces_first.ply")), 5u);
+  EXPECT_EQ(read_in_chunks(path_of("faces_first.ply"), 2)(3, 2), 6.0);  // vertex 3: x 4, flag 5, y 0, z 6
   EXPECT_EQ(read_in_chunks(path_of("big.ply"), 2)(4, 0), 16.0);  // x of vertex 4 is its last float
 }
 
@@ -145,9 +152,16 @@ TEST_F(ReadPointChunks, ErrorsAreTheReadersOwn) {
            {"noz.csv", "x,y\n1,2\n"},
            {"short.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 9\nproperty double x\nproperty double y\n"
                          "property double z\nend_header\n" + std::string(100, '\0')},
+           {"late.ply", "ply\nformat ascii 1.0\nelement vertex 7\nproperty float x\nproperty float y\nproperty float z\n"
+                        "end_header\n" + lines.substr(0, 36) + "1 2 q\n"},
+           {"cut.ply", "ply\nformat ascii 1.0\nelement vertex 9\nproperty float x\nproperty float y\nproperty float z\n"
+                       "end_header\n" + lines.substr(0, 36)},
+           {"nan.ply", "ply\nformat ascii 1.0\nelement vertex 7\nproperty float x\nproperty float y\nproperty float z\n"
+                       "end_header\n" + lines.substr(0, 36) + "1 nan 2\n"},
            {"cloud.laz", "LASF"}}) {
     write_file(name, contents);
     EXPECT_EQ(chunk_error_of(path_of(name)), error_of(name)) << name;
+    EXPECT_NE(chunk_error_of(path_of(name)), "no InputError") << name;
   }
   EXPECT_NE(chunk_error_of(path_of("late.xyz")).find("late.xyz:21: non-numeric token 'abc'"), std::string::npos);
   EXPECT_THROW((void)vcm::read_point_chunks(path_of("late.xyz"), 0, [](const vcm::Points&) {}), std::invalid_argument);

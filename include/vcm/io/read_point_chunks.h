@@ -3,11 +3,11 @@
 //
 // In: a path (the formats and messages of read_point_cloud.h) and a chunk size. Out: the rows'
 // positions in file order, handed to a callback chunk by chunk; the extras are not read.
-// Binary PLY (vertices of fixed size: no list property in or before the vertex element), LAS,
-// XYZ/TXT, CSV and PCD with DATA binary are streamed: the file is mapped and the pages already
-// parsed are handed back, so the resident memory stays about one chunk whatever the file's size.
-// ASCII PLY, PCD with DATA ascii or binary_compressed, and OFF are read whole first
-// (read_point_cloud), then handed out in chunks.
+// ASCII PLY, binary PLY (vertices of fixed size: no list property in or before the vertex
+// element), LAS, XYZ/TXT, CSV and PCD with DATA binary are streamed: the file is mapped and the
+// pages already parsed are handed back, so the resident memory stays about one chunk whatever
+// the file's size. Binary PLY with lists before or in the vertices, PCD with DATA ascii or
+// binary_compressed, and OFF are read whole first (read_point_cloud), then handed out in chunks.
 //
 //   vcm::read_point_chunks("scan.las", 1 << 20, [&](const vcm::Points& chunk) { ... });
 #pragma once
@@ -36,10 +36,10 @@ using PointChunkConsumer = std::function<void(const Points& chunk)>;
 /// @throws std::invalid_argument for chunk_rows 0
 std::uint64_t read_point_chunks(const std::string& path, std::size_t chunk_rows, const PointChunkConsumer& consume);
 
-/// For a format that read_point_chunks() streams (binary PLY with fixed-size vertices, LAS,
-/// XYZ/TXT, CSV, binary PCD), a bound on its point count read cheaply: the header's count (PLY,
-/// LAS, PCD), the number of lines (XYZ, CSV: one pass over the file, no parsing). Empty for the
-/// formats it reads whole (ASCII PLY, ASCII or compressed PCD, OFF).
+/// For a format that read_point_chunks() streams (ASCII PLY, binary PLY with fixed-size vertices,
+/// LAS, XYZ/TXT, CSV, binary PCD), a bound on its point count read cheaply: the header's count
+/// (PLY, LAS, PCD), the number of lines (XYZ, CSV: one pass over the file, no parsing). Empty for
+/// the formats it reads whole (binary PLY with lists, ASCII or compressed PCD, OFF).
 /// @throws vcm::InputError as read_point_cloud() does for the path and the header
 [[nodiscard]] std::optional<std::uint64_t> streamed_point_count(const std::string& path);
 
