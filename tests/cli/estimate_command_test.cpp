@@ -485,7 +485,7 @@ TEST_F(EstimateCommand, OutOfCoreGivesTheInCoreEstimatesAndLeavesNothing) {
   const std::string off = write_file("cloud.off", "OFF\n4 0 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
   const RunResult whole_read = run_vcm("estimate " + off + " -o " + streamed + " --out-of-core");
   EXPECT_EQ(whole_read.exit_code, 1) << whole_read.output;
-  EXPECT_NE(whole_read.output.find("--out-of-core reads binary PLY"), std::string::npos) << whole_read.output;
+  EXPECT_NE(whole_read.output.find("--out-of-core reads PLY (binary: without list properties before or in the vertices)"), std::string::npos) << whole_read.output;
   const RunResult knn = run_vcm("estimate " + input + " -o " + streamed + " --out-of-core --kernel knn");
   EXPECT_EQ(knn.exit_code, 1) << knn.output;
   const RunResult no_folder = run_vcm("estimate " + input + " -o " + streamed + " --out-of-core --temp-dir " + (folder_ / "none").string());
