@@ -313,8 +313,14 @@ Outcome plan_streamed_run(const MpiSession& session, const std::string& input, c
     plan = plan_out_of_core(*count, budget, source);
     // Enough tiles for every process (default_tile_points' rule), unless --tile-points is given.
     const std::size_t shared = shared_tile_count(session.size());
-    if (plan.tile_points && *count > 0)
-      plan.tile_points = std::min<std::size_t>(*plan.tile_points, std::max<std::size_t>((*count + shared - 1) / shared, kSmallestDefaultTile));
+    if (plan.tile_points && *count > 0) {
+      const std::size_t even = std::max<std::size_t>((*count + shared - 1) / shared, kSmallestDefaultTile);
+      if (even < *plan.tile_points) {
+        plan.tile_points = even;
+        plan.report += "; tiles of at most " + std::to_string(even) + " points for " + std::to_string(session.size()) +
+                       " processes (docs/scale.md; --tile-points sets it)";
+      }
+    }
     if (settings.tile_points > 0) {
       plan.tile_points = settings.tile_points;
       plan.report = "memory: out of core, tiles of at most " + std::to_string(settings.tile_points) +
