@@ -89,14 +89,7 @@ int run_out_of_core(const EstimateCommand& command, const MemoryPlan& plan, Esti
   const EstimateSettings& settings = command.settings;
   std::fprintf(stderr, "[vcm] %s\n", plan.report.c_str());
   options.tile_points = plan.tile_points;
-  FileEstimateOptions file_options;
-  file_options.temp_dir = settings.temp_dir;
-  file_options.chunk_points = plan.chunk_points;
-  file_options.buffer_bytes = plan.buffer_bytes;
-  file_options.tiles_at_once = settings.tiles_at_once > 0 ? static_cast<std::size_t>(settings.tiles_at_once) : plan.tiles_at_once;
-  file_options.write = {.ascii = settings.ascii};
-  file_options.interrupted = [] { return InterruptHandler::interrupted(); };
-  (void)estimate_file(command.input, command.output, options, file_options);
+  (void)estimate_file(command.input, command.output, options, file_estimate_options(settings, plan));
   std::fprintf(stderr, "[vcm] wrote %s (%.2f s total)\n", command.output.c_str(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;

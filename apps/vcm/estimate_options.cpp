@@ -1,6 +1,8 @@
 // apps/vcm/estimate_options.cpp — see estimate_options.h.
 #include "estimate_options.h"
 
+#include "interrupt_handler.h"
+
 #include "vcm/estimate/features.h"
 
 #include <unistd.h>
@@ -122,6 +124,17 @@ void add_tile_options(CLI::App& command, EstimateSettings& settings) {
                      "Out of core: estimate K tiles at the same time, sharing the threads (memory: K tiles'; "
                      "default: as the memory plan decides, printed)")
       ->check(CLI::Range(1, 64));
+}
+
+FileEstimateOptions file_estimate_options(const EstimateSettings& settings, const MemoryPlan& plan) {
+  FileEstimateOptions file_options;
+  file_options.temp_dir = settings.temp_dir;
+  file_options.chunk_points = plan.chunk_points;
+  file_options.buffer_bytes = plan.buffer_bytes;
+  file_options.tiles_at_once = settings.tiles_at_once > 0 ? static_cast<std::size_t>(settings.tiles_at_once) : plan.tiles_at_once;
+  file_options.write = {.ascii = settings.ascii};
+  file_options.interrupted = [] { return InterruptHandler::interrupted(); };
+  return file_options;
 }
 
 EstimateOptions library_options(const EstimateSettings& settings) {

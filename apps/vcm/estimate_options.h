@@ -3,8 +3,10 @@
 // runs the pipeline: the CLI is parsing, I/O and one call.
 #pragma once
 
+#include "memory_budget.h"
 #include "vcm/io/read_point_cloud.h"
 #include "vcm/pipeline/estimate.h"
+#include "vcm/pipeline/estimate_file.h"
 
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -57,6 +59,11 @@ void add_tile_options(CLI::App& command, EstimateSettings& settings);
 /// The library's options for `settings`, reporting on stderr: each log line as "[vcm] <line>",
 /// progress bars when stderr is a terminal.
 [[nodiscard]] EstimateOptions library_options(const EstimateSettings& settings);
+
+/// What estimate_file() is given for an out-of-core plan (one process or under mpirun): the
+/// temporary folder, the chunks and buffers of the plan, --tiles-at-once (else the plan's), the
+/// output's encoding, and the interruption check of interrupt_handler.h.
+[[nodiscard]] FileEstimateOptions file_estimate_options(const EstimateSettings& settings, const MemoryPlan& plan);
 
 /// Caps every TBB parallel stage at `threads` while the returned object lives (0: all cores, null).
 [[nodiscard]] std::unique_ptr<tbb::global_control> limit_threads(int threads);

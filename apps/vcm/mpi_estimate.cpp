@@ -344,13 +344,7 @@ int estimate_streamed_across_processes(const MpiSession& session, const std::str
   else options.log = nullptr, options.progress = nullptr;
   options.tile_points = plan.tile_points;
   const MpiProcessGroup group(session);
-  FileEstimateOptions file_options;
-  file_options.temp_dir = settings.temp_dir;
-  file_options.chunk_points = plan.chunk_points;
-  file_options.buffer_bytes = plan.buffer_bytes;
-  file_options.tiles_at_once = settings.tiles_at_once > 0 ? static_cast<std::size_t>(settings.tiles_at_once) : plan.tiles_at_once;
-  file_options.write = {.ascii = settings.ascii};
-  file_options.interrupted = [] { return InterruptHandler::interrupted(); };
+  FileEstimateOptions file_options = file_estimate_options(settings, plan);
   file_options.processes = &group;
   try {
     outcome = outcome_of([&] { (void)estimate_file(input, output, options, file_options); });
@@ -374,18 +368,11 @@ std::size_t default_tile_points(std::size_t point_count, int processes) {
 std::size_t tile_load(const Tile& tile) { return tile.owned.empty() ? 0 : tile.owned.size() + tile.halo.size(); }
 
 std::vector<std::vector<std::size_t>> deal_tiles(const std::vector<Tile>& tiles, int processes) {
-  std::vector<std::size_t> largest_first(tiles.size());
-  std::iota(largest_first.begin(), largest_first.end(), std::size_t{0});
-  std::stable_sort(largest_first.begin(), largest_first.end(),
-                   [&](std::size_t a, std::size_t b) { return tile_load(tiles[a]) > tile_load(tiles[b]); });
+  std::vector<std::size_t> loads;
+  for (const Tile& tile : tiles) loads.push_back(tile_load(tile));
   std::vector<std::vector<std::size_t>> shares(static_cast<std::size_t>(std::max(processes, 1)));
-  std::vector<std::size_t> loads(shares.size(), 0);
-  for (const std::size_t index : largest_first) {
-    const auto least = static_cast<std::size_t>(std::min_element(loads.begin(), loads.end()) - loads.begin());
-    shares[least].push_back(index);
-    loads[least] += tile_load(tiles[index]);
-  }
-  for (auto& share : shares) std::sort(share.begin(), share.end());
+  const std::vector<int> process_of = deal_by_load(loads, processes);
+  for (std::size_t index = 0; index < tiles.size(); ++index) shares[static_cast<std::size_t>(process_of[index])].push_back(index);
   return shares;
 }
 

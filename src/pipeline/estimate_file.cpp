@@ -252,22 +252,6 @@ class TilePlan {
   std::vector<std::size_t> sample_counts_;
 };
 
-/// The process of each tile: the largest sample count first, each to the process with the least
-/// so far (the lowest among equals), so that every process computes the same deal.
-std::vector<int> deal_tiles(const std::vector<std::size_t>& loads, int processes) {
-  std::vector<std::size_t> largest_first(loads.size());
-  std::iota(largest_first.begin(), largest_first.end(), std::size_t{0});
-  std::stable_sort(largest_first.begin(), largest_first.end(), [&](std::size_t a, std::size_t b) { return loads[a] > loads[b]; });
-  std::vector<std::size_t> process_loads(static_cast<std::size_t>(processes), 0);
-  std::vector<int> process_of(loads.size(), 0);
-  for (const std::size_t tile : largest_first) {
-    const auto least = std::min_element(process_loads.begin(), process_loads.end()) - process_loads.begin();
-    process_of[tile] = static_cast<int>(least);
-    process_loads[static_cast<std::size_t>(least)] += loads[tile];
-  }
-  return process_of;
-}
-
 /// A message between processes, written and read field by field (same machine layout on both
 /// sides: the processes run the same program).
 class Message {
@@ -452,7 +436,7 @@ class FileRun {
     step([&] {
       plan.emplace(std::move(cloud_.sample), leaf_sample_count());
       summary_.tile_count = plan->tile_count();
-      process_of_tile_ = deal_tiles(plan->sample_counts(), process_count_);
+      process_of_tile_ = deal_by_load(plan->sample_counts(), process_count_);
       ball_counts = bucket(*plan, r);
       std::error_code ignored;
       std::filesystem::remove(points_path_, ignored);

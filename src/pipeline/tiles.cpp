@@ -248,6 +248,20 @@ std::size_t shared_tile_count(int processes) {
   return tile_count;
 }
 
+std::vector<int> deal_by_load(const std::vector<std::size_t>& loads, int processes) {
+  std::vector<std::size_t> largest_first(loads.size());
+  std::iota(largest_first.begin(), largest_first.end(), std::size_t{0});
+  std::stable_sort(largest_first.begin(), largest_first.end(), [&](std::size_t a, std::size_t b) { return loads[a] > loads[b]; });
+  std::vector<std::size_t> process_loads(static_cast<std::size_t>(std::max(processes, 1)), 0);
+  std::vector<int> process_of(loads.size(), 0);
+  for (const std::size_t tile : largest_first) {
+    const auto least = std::min_element(process_loads.begin(), process_loads.end()) - process_loads.begin();
+    process_of[tile] = static_cast<int>(least);
+    process_loads[static_cast<std::size_t>(least)] += loads[tile];
+  }
+  return process_of;
+}
+
 void add_share_warnings(Estimates& estimates, const EstimateOptions& options) {
   detail::warn_if_mostly_features(estimates, detail::Report(options));
 }

@@ -76,6 +76,11 @@ struct Tile {
 /// P >= 4K). 1 for one process.
 [[nodiscard]] std::size_t shared_tile_count(int processes);
 
+/// The process of each tile, for `processes` processes sharing tiles of these loads: largest
+/// load first (equal loads by index), each onto the process with the least so far (the lowest
+/// among equals), so that every process computes the same deal.
+[[nodiscard]] std::vector<int> deal_by_load(const std::vector<std::size_t>& loads, int processes);
+
 /// The warnings estimate() gives on the whole cloud's flags (most points edges, or most on an open
 /// border: radii that do not fit the cloud), for estimates put together from the shares of the
 /// tiles, which estimate_tiles(..., selected) leaves out: added to estimates.warnings, each sent
