@@ -132,10 +132,10 @@ if any(name.startswith("δ′") for (_, _, name, _, _) in worse):
       "(each noisy sample's cell is tilted), so D has gaps along the edges (see the figure below) and the "
       "distance from the real edges to D grows; a lower threshold would fill the gaps at the cost of δ∞ and δ1. "
       "We kept the one threshold for every row rather than tune it to the paper's figures. And the points "
-      "whose B(p, r) holds edge points of two creases are corners, not edges, with --edges-only "
-      "(docs/method.md, step 4 of the feature rules): D stops about r from each vertex, which is what "
-      "brings α1 below the paper's, and costs δ′1 (the mean distance from the real edges to D) on the "
-      "noisy rows, where the creases' bands are wider.")
+      "whose B(p, r) holds edge points of two creases are corners, not edges, with --edges-only, unless "
+      "B(p, r/2) sees one crease (docs/method.md, step 4 of the feature rules, and its second look at r/2): "
+      "D stops about 0.6r from each vertex (1.15r at r alone), which keeps α1 below the paper's; on the "
+      "noisy rows the creases' bands are wider and the second look at r/2 sees fewer points.")
 w("\nThe same rows without --edges-only (D also holds the corner points, `edge` = edge_score ≥ T):\n")
 w("| noise | r | |D| | " + " | ".join(NAMES) + " |")
 w("|---|---|---|" + "---|" * len(NAMES))

@@ -315,37 +315,106 @@ bool scale_invariant(double at_r, double at_half, double threshold, double ratio
 
 // Where B(p, r) holds edge points of more than one crease (near a vertex), e3 follows none of
 // them: the directions e3 e3ᵀ of the edge points of B(p, r) then no longer share one axis. An
-// edge point whose sum has a largest-eigenvalue share below kOneCreaseShare is a corner, and no
-// edge with edges_only. Two creases meeting at 60° (the icosahedron) fall below it as soon as the
-// second holds 21% of the ball's edge points (λ = ½(1 + √(1 − 4w(1 − w)sin²θ))). 0.85 was chosen
-// on Table 2 (docs/experiments.md) between 0.8 (α1 above the paper's on 3 rows) and 0.9 (the
-// real edges' distance to the detected ones, δ′∞, above the paper's on 4 rows).
+// edge point whose sum has a largest-eigenvalue share below kOneCreaseShare sees several creases.
+// Two creases meeting at 60° (the icosahedron) fall below it as soon as the second holds 21% of
+// the ball's edge points (λ = ½(1 + √(1 − 4w(1 − w)sin²θ))). 0.85 was chosen on Table 2
+// (docs/experiments.md): with 0.8, α1 is above the paper's at noise 0.05 and 0.1 (3.45°, 3.84°);
+// with 0.9 the real edges' distances to the detected ones grow (δ′∞ 0.204 at noise 0.05).
 constexpr double kOneCreaseShare = 0.85;
 
-void mark_several_creases(const Points& points, double convolution_radius, const FeatureOptions& options,
-                          Features& result) {
-  CovarianceList directions(static_cast<std::size_t>(points.rows()), Covariance::Zero());
-  bool any_edge = false;
+// Σ e3 e3ᵀ over the edge points of B(p, r) for which `summed` holds.
+template <class Summed>
+CovarianceList summed_edge_directions(const Points& points, const Eigen::MatrixX3d& directions, const Summed& summed,
+                                      double radius, int neighbor_count, const FeatureOptions& options) {
+  CovarianceList outer(static_cast<std::size_t>(points.rows()), Covariance::Zero());
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
-    if (result.edge[i] == 0) continue;
-    any_edge = true;
-    const Eigen::Vector3d e3 = result.edge_directions.row(i).transpose();
-    directions[static_cast<std::size_t>(i)] = e3 * e3.transpose();
+    if (!summed(i)) continue;
+    const Eigen::Vector3d e3 = directions.row(i).transpose();
+    outer[static_cast<std::size_t>(i)] = e3 * e3.transpose();
   }
-  if (!any_edge) return;
-  const CovarianceList summed = convolve(points, directions, convolution_radius,
-                                         {.kernel = options.kernel, .neighbor_count = options.neighbor_count,
-                                          .threads = options.threads});
-  detail::for_each_index(static_cast<std::size_t>(points.rows()), options.threads, nullptr, [&](std::size_t k) {
+  return convolve(points, outer, radius, {.kernel = options.kernel, .neighbor_count = neighbor_count, .threads = options.threads});
+}
+
+// The largest eigenvalue's share of a sum of e3 e3ᵀ, and its eigenvector (0 and zero if empty).
+double largest_share(const Covariance& sum, Eigen::Vector3d& axis) {
+  const double total = sum.trace();
+  if (!(total > 0.0)) {
+    axis.setZero();
+    return 0.0;
+  }
+  const Eigen::SelfAdjointEigenSolver<Covariance> solver(sum);
+  axis = solver.eigenvectors().col(2);
+  return solver.eigenvalues()[2] / total;
+}
+
+// Step 4 (features.h), first part: the edge points whose B(p, r) holds edge points of several
+// creases (the e3 e3ᵀ of those edge points do not share one axis).
+std::vector<char> several_creases(const Points& points, double convolution_radius, const FeatureOptions& options,
+                                  const Features& result) {
+  const auto count = static_cast<std::size_t>(points.rows());
+  std::vector<char> several(count, 0);
+  if (result.edge.sum() == 0) return several;
+  const CovarianceList sums = summed_edge_directions(
+      points, result.edge_directions, [&](Eigen::Index i) { return result.edge[i] != 0; }, convolution_radius,
+      options.neighbor_count, options);
+  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
+    Eigen::Vector3d axis;
+    several[k] = result.edge[static_cast<Eigen::Index>(k)] != 0 && largest_share(sums[k], axis) < kOneCreaseShare ? 1 : 0;
+  });
+  return several;
+}
+
+// Step 4, last part: the points that see several creases are corners, and no edges with edges_only.
+void mark_several_creases(const std::vector<char>& several, const FeatureOptions& options, Features& result) {
+  for (std::size_t k = 0; k < several.size(); ++k) {
+    if (several[k] == 0) continue;
+    result.corner[static_cast<Eigen::Index>(k)] = 1;
+    if (options.edges_only) result.edge[static_cast<Eigen::Index>(k)] = 0;
+  }
+}
+
+// Step 4 with R > r, between the two parts: a second look at r/2. A point that sees several
+// creases at r, or a sharp point that edges_only left out (l2/l3 < edge_ratio: near a vertex the
+// normal cone of B(p, r) is wide in both directions), is an edge if it sees one crease at r/2,
+// with the e3 of `vcm_at_half` (the VCM convolved over B(p, r/2)): that matrix is sharp at p and
+// no corner (`sharp_at_half` of its eigenvalues l1 ≥ l2 ≥ l3; else B(p, r/2) misses the crease, or
+// holds the vertex, and its e3 means nothing), and the e3, read from it, of the points of
+// B(p, r/2) where it is sharp share one axis. On a crease between about 0.58r and 1.15r from a
+// 60° vertex, B(p, r/2) no longer reaches the other creases. Without it the detected edges stop
+// about 1.15r from every vertex (δ′ of Table 2, the real edges' distance to them, grows by as
+// much); without step 4 the points near vertices keep their blended e3 (α1 of Table 2).
+// Not done with the cell axes (R ≤ r): near a vertex A_{r/2} keeps the vertex samples' cone axis,
+// and on the cube the second look made edges of 30 of the 69 points within r/2 of a vertex.
+template <class SharpAtHalf>
+void second_look_at_half(const Points& points, double convolution_radius, const FeatureOptions& options,
+                         const CovarianceList& vcm_at_half, const SharpAtHalf& sharp_at_half,
+                         const std::vector<char>& near_miss, std::vector<char>& several, Features& result) {
+  const auto count = static_cast<std::size_t>(points.rows());
+  const auto looked_at = [&](std::size_t k) { return several[k] != 0 || near_miss[k] != 0; };
+  Eigen::MatrixX3d half_directions = Eigen::MatrixX3d::Zero(points.rows(), 3);
+  std::vector<char> sharp_half(count, 0);
+  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
-    if (result.edge[i] == 0) return;
-    const Covariance& sum = summed[k];
-    const double total = sum.trace();
-    if (!(total > 0.0)) return;
-    const double largest = Eigen::SelfAdjointEigenSolver<Covariance>(sum, Eigen::EigenvaluesOnly).eigenvalues()[2];
-    if (largest / total >= kOneCreaseShare) return;
-    result.corner[i] = 1;
-    if (options.edges_only) result.edge[i] = 0;
+    if (result.edge[i] == 0 && near_miss[k] == 0) return;
+    const Eigen::SelfAdjointEigenSolver<Covariance> solver(vcm_at_half[k]);
+    sharp_half[k] = sharp_at_half(Eigen::Vector3d(solver.eigenvalues().reverse())) ? 1 : 0;
+    Eigen::Vector3d e3 = solver.eigenvectors().col(0);
+    if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
+    half_directions.row(i) = e3.transpose();
+  });
+  // Knn: half the radius holds a quarter of the samples.
+  const CovarianceList half_sums = summed_edge_directions(
+      points, half_directions, [&](Eigen::Index i) { return sharp_half[static_cast<std::size_t>(i)] != 0; },
+      0.5 * convolution_radius, std::max(1, options.neighbor_count / 4), options);
+  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
+    if (!looked_at(k) || sharp_half[k] == 0) return;
+    Eigen::Vector3d axis;
+    if (largest_share(half_sums[k], axis) < kOneCreaseShare) return;
+    const auto i = static_cast<Eigen::Index>(k);
+    result.edge_directions.row(i) = half_directions.row(i);
+    result.edge[i] = 1;
+    result.corner[i] = 0;
+    several[k] = 0;
   });
 }
 
@@ -423,7 +492,7 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
     result.corner[static_cast<Eigen::Index>(k)] = corner ? 1 : 0;
     result.edge[static_cast<Eigen::Index>(k)] = crease || (corner && !options.edges_only) ? 1 : 0;
   }
-  mark_several_creases(points, convolution_radius, options, result);
+  mark_several_creases(several_creases(points, convolution_radius, options, result), options, result);
 }
 
 }  // namespace
@@ -507,14 +576,17 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   }
 
   // Step 2: in the band, the convolved VCM without the border samples' cells.
-  CovarianceList border_free;
+  CovarianceList without_border_cells;
   if (any_border) {
-    CovarianceList kept = vcm;
+    without_border_cells = vcm;
     for (Eigen::Index i = 0; i < count; ++i)
-      if (result.border_samples[i] != 0) kept[static_cast<std::size_t>(i)].setZero();
-    border_free = convolve(points, kept, convolution_radius,
-                           {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
+      if (result.border_samples[i] != 0) without_border_cells[static_cast<std::size_t>(i)].setZero();
   }
+  const CovarianceList& banded_vcm = any_border ? without_border_cells : vcm;
+  CovarianceList border_free;
+  if (any_border)
+    border_free = convolve(points, banded_vcm, convolution_radius,
+                           {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
 
   // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3.
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
@@ -540,7 +612,29 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
     result.edge[i] = edge ? 1 : 0;
   });
-  mark_several_creases(points, convolution_radius, options, result);
+  // Step 4, with the second look at r/2 for the points near vertices.
+  std::vector<char> several = several_creases(points, convolution_radius, options, result);
+  std::vector<char> near_miss(static_cast<std::size_t>(count), 0);  // sharp points that edges_only left out
+  if (options.edges_only)
+    for (Eigen::Index i = 0; i < count; ++i)
+      near_miss[static_cast<std::size_t>(i)] = result.edge[i] == 0 && result.edge_scores[i] >= options.threshold ? 1 : 0;
+  const bool any_looked_at = std::any_of(several.begin(), several.end(), [](char c) { return c != 0; }) ||
+                             std::any_of(near_miss.begin(), near_miss.end(), [](char c) { return c != 0; });
+  if (any_looked_at) {
+    // Without the border samples' cells, as in step 2; knn: half the radius holds a quarter of the
+    // samples.
+    const CovarianceList vcm_at_half = convolve(points, banded_vcm, 0.5 * convolution_radius,
+                                                {.kernel = options.kernel,
+                                                 .neighbor_count = std::max(1, options.neighbor_count / 4),
+                                                 .threads = options.threads});
+    const auto sharp_at_half = [&](const Eigen::Vector3d& l) {
+      const double total = l.sum();
+      return total > 0.0 && l[1] / total >= options.threshold &&  // §7.2 step 2c, and no corner (§7.1.1)
+             l[2] / total < corner_threshold && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
+    };
+    second_look_at_half(points, convolution_radius, options, vcm_at_half, sharp_at_half, near_miss, several, result);
+  }
+  mark_several_creases(several, options, result);
   return result;
 }
 

@@ -366,6 +366,27 @@ TEST(Features, SeveralCreasesMakeCorners) {
               kept / kept_count);
   EXPECT_GT(kept_count, 0.2 * ratio_only_count) << "the creases still reach towards the vertices";
   EXPECT_LT(kept / kept_count, 0.5 * ratio_only / ratio_only_count);
+
+  // The second look at r/2 (R > r): a point on a crease farther than r / (2 sin 60°) ≈ 0.58r from
+  // the vertex has a B(p, r/2) that misses the other creases, so the detected edges reach within
+  // about that of every vertex; at r alone they would stop where B(p, r) holds a fifth of a second
+  // crease, about 1.15r away.
+  std::vector<Eigen::Vector3d> vertices;
+  for (const LineSegment& edge : ico.sharp_edges)
+    for (const Eigen::Vector3d& end : {edge.start, edge.end})
+      if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::Vector3d& v) { return (v - end).norm() < 1e-9; }))
+        vertices.push_back(end);
+  ASSERT_EQ(vertices.size(), 12U);
+  double farthest_gap = 0.0;
+  for (const Eigen::Vector3d& vertex : vertices) {
+    double gap = 1e9;
+    for (Eigen::Index i = 0; i < points.rows(); ++i)
+      if (edges_only.edge[i] != 0) gap = std::min(gap, (points.row(i).transpose() - vertex).norm());
+    farthest_gap = std::max(farthest_gap, gap);
+    EXPECT_GT(gap, 0.4 * r) << "B(p, r/2) within 0.4r of a vertex holds other creases";
+  }
+  std::printf("[several creases] the detected edges reach within %.3g r of every vertex\n", farthest_gap / r);
+  EXPECT_LT(farthest_gap, 0.9 * r);
 }
 
 TEST(Features, RejectsBadArguments) {

@@ -125,8 +125,11 @@ struct FeatureOptions {
 ///      corner = c ≥ axis_corner_threshold_for_angle(min_angle) and c_h ≥ scale_ratio · c,
 ///      edge   = crease, or corner unless edges_only; edge direction = e3 of A_r.
 /// 4. Both measures: an edge point whose B(p, r) holds edge points of several creases (near a
-///    vertex: the sum of their e3 e3ᵀ has a largest-eigenvalue share below 0.9) is a corner, and
-///    no edge with edges_only: its e3 follows none of the creases.
+///    vertex: the sum of their e3 e3ᵀ has a largest-eigenvalue share below 0.85) has an e3 that
+///    follows none of them; it is a corner, and no edge with edges_only. With the VCM (R > r) such
+///    a point, or a sharp point that edges_only left out (l2/l3 < edge_ratio), first gets a second
+///    look at r/2: if the VCM convolved over B(p, r/2) is sharp and no corner at p, and its e3 at
+///    the points of B(p, r/2) where it is sharp share one axis, the point is an edge with that e3.
 ///
 /// @param[in] points              #P by 3, the cloud that `vcm` belongs to
 /// @param[in] vcm                 #P matrices V(p) from compute_vcm (unconvolved)
