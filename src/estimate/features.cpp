@@ -324,7 +324,7 @@ constexpr double kOneCreaseShare = 0.85;
 
 // Σ e3 e3ᵀ over the edge points of B(p, r) for which `summed` holds.
 template <class Summed>
-CovarianceList summed_edge_directions(const Points& points, const Eigen::MatrixX3d& directions, const Summed& summed,
+CovarianceList summed_edge_directions(const Points& points, const Points& directions, const Summed& summed,
                                       double radius, int neighbor_count, const FeatureOptions& options) {
   CovarianceList outer(static_cast<std::size_t>(points.rows()), Covariance::Zero());
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
@@ -358,8 +358,11 @@ std::vector<char> several_creases(const Points& points, double convolution_radiu
       points, result.edge_directions, [&](Eigen::Index i) { return result.edge[i] != 0; }, convolution_radius,
       options.neighbor_count, options);
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
-    Eigen::Vector3d axis;
-    several[k] = result.edge[static_cast<Eigen::Index>(k)] != 0 && largest_share(sums[k], axis) < kOneCreaseShare ? 1 : 0;
+    Eigen::Vector3d axis;  // an empty sum (Knn may leave p out of its own ball) says nothing
+    several[k] = result.edge[static_cast<Eigen::Index>(k)] != 0 && sums[k].trace() > 0.0 &&
+                         largest_share(sums[k], axis) < kOneCreaseShare
+                     ? 1
+                     : 0;
   });
   return several;
 }
@@ -373,13 +376,18 @@ void mark_several_creases(const std::vector<char>& several, const FeatureOptions
   }
 }
 
+// Knn neighbours of the r/2 balls of the second look: a quarter of r's, as for A_{r/2}, but never
+// so few that the agreement of their e3 would hold by itself (one neighbour: p alone).
+int half_neighbor_count(const FeatureOptions& options) { return std::max(6, options.neighbor_count / 4); }
+
 // Step 4 with R > r, between the two parts: a second look at r/2. A point that sees several
 // creases at r, or a sharp point that edges_only left out (l2/l3 < edge_ratio: near a vertex the
 // normal cone of B(p, r) is wide in both directions), is an edge if it sees one crease at r/2,
 // with the e3 of `vcm_at_half` (the VCM convolved over B(p, r/2)): that matrix is sharp at p and
 // no corner (`sharp_at_half` of its eigenvalues l1 ≥ l2 ≥ l3; else B(p, r/2) misses the crease, or
 // holds the vertex, and its e3 means nothing), and the e3, read from it, of the points of
-// B(p, r/2) where it is sharp share one axis. On a crease between about 0.58r and 1.15r from a
+// B(p, r/2) that are sharp at r (edges, or left out by edges_only) and at r/2 share one axis. Such
+// a point is no corner then; its edge score stays that of r. On a crease between about 0.58r and 1.15r from a
 // 60° vertex, B(p, r/2) no longer reaches the other creases. Without it the detected edges stop
 // about 1.15r from every vertex (δ′ of Table 2, the real edges' distance to them, grows by as
 // much); without step 4 the points near vertices keep their blended e3 (α1 of Table 2).
@@ -391,7 +399,7 @@ void second_look_at_half(const Points& points, double convolution_radius, const 
                          const std::vector<char>& near_miss, std::vector<char>& several, Features& result) {
   const auto count = static_cast<std::size_t>(points.rows());
   const auto looked_at = [&](std::size_t k) { return several[k] != 0 || near_miss[k] != 0; };
-  Eigen::MatrixX3d half_directions = Eigen::MatrixX3d::Zero(points.rows(), 3);
+  Points half_directions = Points::Zero(points.rows(), 3);
   std::vector<char> sharp_half(count, 0);
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
@@ -402,10 +410,9 @@ void second_look_at_half(const Points& points, double convolution_radius, const 
     if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
     half_directions.row(i) = e3.transpose();
   });
-  // Knn: half the radius holds a quarter of the samples.
   const CovarianceList half_sums = summed_edge_directions(
       points, half_directions, [&](Eigen::Index i) { return sharp_half[static_cast<std::size_t>(i)] != 0; },
-      0.5 * convolution_radius, std::max(1, options.neighbor_count / 4), options);
+      0.5 * convolution_radius, half_neighbor_count(options), options);
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     if (!looked_at(k) || sharp_half[k] == 0) return;
     Eigen::Vector3d axis;
@@ -621,11 +628,10 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
   const bool any_looked_at = std::any_of(several.begin(), several.end(), [](char c) { return c != 0; }) ||
                              std::any_of(near_miss.begin(), near_miss.end(), [](char c) { return c != 0; });
   if (any_looked_at) {
-    // Without the border samples' cells, as in step 2; knn: half the radius holds a quarter of the
-    // samples.
+    // Without the border samples' cells, as in step 2.
     const CovarianceList vcm_at_half = convolve(points, banded_vcm, 0.5 * convolution_radius,
                                                 {.kernel = options.kernel,
-                                                 .neighbor_count = std::max(1, options.neighbor_count / 4),
+                                                 .neighbor_count = half_neighbor_count(options),
                                                  .threads = options.threads});
     const auto sharp_at_half = [&](const Eigen::Vector3d& l) {
       const double total = l.sum();

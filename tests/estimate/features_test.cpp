@@ -387,6 +387,15 @@ TEST(Features, SeveralCreasesMakeCorners) {
   }
   std::printf("[several creases] the detected edges reach within %.3g r of every vertex\n", farthest_gap / r);
   EXPECT_LT(farthest_gap, 0.9 * r);
+
+  // The same with one thread and two (the second look's sums and the flags it writes).
+  FeatureOptions one_thread = options, two_threads = options;
+  one_thread.threads = 1;
+  two_threads.threads = 2;
+  const Features one = features(points, vcm, analysis, r, one_thread), two = features(points, vcm, analysis, r, two_threads);
+  EXPECT_EQ(one.edge, two.edge);
+  EXPECT_EQ(one.corner, two.corner);
+  EXPECT_EQ(one.edge_directions, two.edge_directions);
 }
 
 TEST(Features, RejectsBadArguments) {

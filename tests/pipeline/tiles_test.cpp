@@ -162,6 +162,31 @@ TEST(Tiles, OpenBordersAndThePaperRegime) {
   expect_same(vcm::estimate(cube, paper), tiled(cube, paper, 600), "cube, R = 0.3, r = 0.1");
 }
 
+TEST(Tiles, ThePaperRegimeWithEdgesOnly) {
+  // R > r with --edges-only: step 4's second look at r/2 near the cube's vertices, with the ball
+  // and the Knn kernels (its r/2 balls hold max(6, k/4) samples). The columns that the features
+  // write are compared. (On this cloud the normals and the eq. 6.10 curvatures of the ball run
+  // differ by up to 2e-8 of their scale between tiled and in core, with or without edges only,
+  // and before the second look existed: a rounding difference that the curvature amplifies, not
+  // checked here.)
+  const Points cube = noisy_cube(4000, 13);
+  for (const EstimateOptions& options :
+       {EstimateOptions{.offset_radius = 0.3, .convolution_radius = 0.1, .edges_only = true},
+        EstimateOptions{.offset_radius = 0.3, .convolution_radius = 0.1, .kernel = vcm::Kernel::Knn, .neighbor_count = 30,
+                        .edges_only = true}}) {
+    const std::string label = options.kernel == vcm::Kernel::Knn ? "knn, edges only" : "ball, edges only";
+    const Estimates in_core = vcm::estimate(cube, options);
+    EXPECT_GT(in_core.edge.sum(), 200) << label;
+    for (const ColumnReport& report : compare(in_core, tiled(cube, options, 600))) {
+      if (report.name != "edge" && report.name != "corner" && report.name != "boundary" && report.name != "edge_directions" &&
+          report.name != "edge_scores")
+        continue;
+      EXPECT_LE(report.relative_error, 1e-9) << label << ": " << report.name;
+      EXPECT_EQ(report.mismatches, 0) << label << ": " << report.name;
+    }
+  }
+}
+
 TEST(Tiles, KernelsAndNormalsOnly) {
   const Points points = noisy_cube(4000, 11);
   for (const EstimateOptions& options : {EstimateOptions{.kernel = vcm::Kernel::Knn, .neighbor_count = 30},

@@ -129,7 +129,8 @@ struct FeatureOptions {
 ///    follows none of them; it is a corner, and no edge with edges_only. With the VCM (R > r) such
 ///    a point, or a sharp point that edges_only left out (l2/l3 < edge_ratio), first gets a second
 ///    look at r/2: if the VCM convolved over B(p, r/2) is sharp and no corner at p, and its e3 at
-///    the points of B(p, r/2) where it is sharp share one axis, the point is an edge with that e3.
+///    the points of B(p, r/2) sharp at r and at r/2 share one axis, the point is an edge with that
+///    e3, and no corner (its edge score stays that of r). Knn: the r/2 balls hold max(6, k/4).
 ///
 /// @param[in] points              #P by 3, the cloud that `vcm` belongs to
 /// @param[in] vcm                 #P matrices V(p) from compute_vcm (unconvolved)
