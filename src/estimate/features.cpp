@@ -462,24 +462,26 @@ void cell_axis_features(const Points& points, const CovarianceList& vcm, double 
   // with noise the second row's cells open partly past the border too, and their axes tilt
   // towards it like a crease's (measured: every false crease of the noisy open patches lay within
   // 0.04 of the border).
-  const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, near_border);
   const double crease_threshold = axis_threshold_for_angle(options.min_angle);
   const double corner_threshold = axis_corner_threshold_for_angle(options.min_angle);
   const auto count = static_cast<std::size_t>(points.rows());
   std::vector<char> core(count, 0), above(count, 0), corner_core(count, 0), cone_above(count, 0);
-  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
-    const auto i = static_cast<Eigen::Index>(k);
-    Eigen::Vector3d e3;
-    const Eigen::Vector2d full = axis_shares(axes.at_r[k], &e3);
-    const Eigen::Vector2d half = axis_shares(axes.at_half[k], nullptr);
-    if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
-    result.edge_directions.row(i) = e3.transpose();
-    result.edge_scores[i] = full[0];
-    above[k] = full[0] >= crease_threshold ? 1 : 0;
-    core[k] = scale_invariant(full[0], half[0], crease_threshold, options.scale_ratio) ? 1 : 0;
-    cone_above[k] = full[1] >= corner_threshold ? 1 : 0;
-    corner_core[k] = scale_invariant(full[1], half[1], corner_threshold, options.scale_ratio) ? 1 : 0;
-  });
+  {  // the two convolved axis measures are released before the later steps, which need memory too
+    const AxisMeasures axes = axis_measures(points, vcm, convolution_radius, options, near_border);
+    detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      Eigen::Vector3d e3;
+      const Eigen::Vector2d full = axis_shares(axes.at_r[k], &e3);
+      const Eigen::Vector2d half = axis_shares(axes.at_half[k], nullptr);
+      if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
+      result.edge_directions.row(i) = e3.transpose();
+      result.edge_scores[i] = full[0];
+      above[k] = full[0] >= crease_threshold ? 1 : 0;
+      core[k] = scale_invariant(full[0], half[0], crease_threshold, options.scale_ratio) ? 1 : 0;
+      cone_above[k] = full[1] >= corner_threshold ? 1 : 0;
+      corner_core[k] = scale_invariant(full[1], half[1], corner_threshold, options.scale_ratio) ? 1 : 0;
+    });
+  }
   // The two-scale core is the band within ≈ r/4 of the crease line; the points of B(p, 3r/4) of a
   // core point that pass the r test alone complete the band to ≈ r, where B(p, r) meets the
   // crease (the band of the paper's test). Isolated core points (noise) do not spread.

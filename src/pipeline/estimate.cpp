@@ -192,12 +192,16 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
 
   const CovarianceList vcm = voronoi_covariance(options, points, R, r, report);
   report.say("voronoi covariance done (%.2f s)", report.seconds());
-  const CovarianceList convolved = convolve(points, vcm, r,
-                                            {.kernel = kernel,
-                                             .neighbor_count = options.neighbor_count,
-                                             .threads = options.threads,
-                                             .progress = report.stage("convolution")});
-  const Analysis analysis = analyze(points, convolved, {.threads = options.threads, .orientation_centre = context.orientation_centre});
+  // The convolved VCM is needed only by the eigen-analysis: released before the later stages,
+  // whose peak memory it would add to.
+  const Analysis analysis = [&] {
+    const CovarianceList convolved = convolve(points, vcm, r,
+                                              {.kernel = kernel,
+                                               .neighbor_count = options.neighbor_count,
+                                               .threads = options.threads,
+                                               .progress = report.stage("convolution")});
+    return analyze(points, convolved, {.threads = options.threads, .orientation_centre = context.orientation_centre});
+  }();
   report.say("convolution and eigen-analysis done (%.2f s)", report.seconds());
   result.eigenvalues = gather(analysis.eigenvalues, rank);
   result.edge_scores = gather_vector(analysis.edge_scores, rank);
@@ -226,7 +230,7 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
   // cells dominate and the tests read their axes instead.
   const FeatureMeasure measure = R <= r ? FeatureMeasure::CellAxes : FeatureMeasure::VoronoiCovariance;
   report_thresholds(options, threshold, measure, report);
-  const Curvature ratio_curvatures =
+  Curvature ratio_curvatures =
       curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
   const double ratio_done = report.seconds();
   HeightFit fit = height_fit_curvature(points, analysis, r, ratio_curvatures, fit_options);
@@ -236,7 +240,9 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
   // the surface (Fig. 11) and a fit of heights does not.
   const bool use_fit = options.curvature == CurvatureEstimator::Fit || (options.curvature == CurvatureEstimator::Auto && R <= r);
   report.say("curvatures: %s", use_fit ? "quadric fit in the VCM's frame" : "eigenvalue ratios of the convolved VCM (eq. 6.10)");
-  if (!use_fit) fit.curvature = ratio_curvatures;
+  // Only one of the two estimates is kept from here on (the other would add to the features' peak).
+  if (!use_fit) fit.curvature = std::move(ratio_curvatures);
+  ratio_curvatures = Curvature{};
   const Curvature& curvatures = fit.curvature;
   const Features flags = features(points, vcm, analysis, r,
                                   {.threshold = threshold,
