@@ -335,16 +335,11 @@ CovarianceList summed_edge_directions(const Points& points, const Points& direct
   return convolve(points, outer, radius, {.kernel = options.kernel, .neighbor_count = neighbor_count, .threads = options.threads});
 }
 
-// The largest eigenvalue's share of a sum of e3 e3ᵀ, and its eigenvector (0 and zero if empty).
-double largest_share(const Covariance& sum, Eigen::Vector3d& axis) {
+// The largest eigenvalue's share of a sum of e3 e3ᵀ (0 if empty).
+double largest_share(const Covariance& sum) {
   const double total = sum.trace();
-  if (!(total > 0.0)) {
-    axis.setZero();
-    return 0.0;
-  }
-  const Eigen::SelfAdjointEigenSolver<Covariance> solver(sum);
-  axis = solver.eigenvectors().col(2);
-  return solver.eigenvalues()[2] / total;
+  if (!(total > 0.0)) return 0.0;
+  return Eigen::SelfAdjointEigenSolver<Covariance>(sum, Eigen::EigenvaluesOnly).eigenvalues()[2] / total;
 }
 
 // Step 4 (features.h), first part: the edge points whose B(p, r) holds edge points of several
@@ -358,11 +353,9 @@ std::vector<char> several_creases(const Points& points, double convolution_radiu
       points, result.edge_directions, [&](Eigen::Index i) { return result.edge[i] != 0; }, convolution_radius,
       options.neighbor_count, options);
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
-    Eigen::Vector3d axis;  // an empty sum (Knn may leave p out of its own ball) says nothing
-    several[k] = result.edge[static_cast<Eigen::Index>(k)] != 0 && sums[k].trace() > 0.0 &&
-                         largest_share(sums[k], axis) < kOneCreaseShare
-                     ? 1
-                     : 0;
+    // An empty sum (Knn may leave p out of its own ball) says nothing.
+    const bool empty = !(sums[k].trace() > 0.0);
+    several[k] = result.edge[static_cast<Eigen::Index>(k)] != 0 && !empty && largest_share(sums[k]) < kOneCreaseShare ? 1 : 0;
   });
   return several;
 }
@@ -415,8 +408,7 @@ void second_look_at_half(const Points& points, double convolution_radius, const 
       0.5 * convolution_radius, half_neighbor_count(options), options);
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     if (!looked_at(k) || sharp_half[k] == 0) return;
-    Eigen::Vector3d axis;
-    if (largest_share(half_sums[k], axis) < kOneCreaseShare) return;
+    if (largest_share(half_sums[k]) < kOneCreaseShare) return;
     const auto i = static_cast<Eigen::Index>(k);
     result.edge_directions.row(i) = half_directions.row(i);
     result.edge[i] = 1;
@@ -597,7 +589,24 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     border_free = convolve(points, banded_vcm, convolution_radius,
                            {.kernel = options.kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
 
-  // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3.
+  // Step 3: §7.2 step 2c, §7.2.1 and §7.1.1 on l1 ≥ l2 ≥ l3 (the second look of step 4 reads
+  // the VCM at r/2 with the same tests).
+  struct VcmFlags {
+    double score;
+    bool corner, edge;
+  };
+  const auto vcm_flags = [&](const Eigen::Vector3d& l) {
+    const double total = l.sum();
+    const double score = total > 0.0 ? l[1] / total : 0.0;  // §7.2 step 2c
+    const bool sharp = score >= options.threshold;
+    // §7.1.1: a corner is a sharp point whose normal cone is wide across too (l3 large). The cone
+    // test alone is weaker than the edge test (corner_threshold_for_angle(α) ≈ α²/16 < α²/12), and
+    // on smooth parts l2 ≈ l3 both carry the curvature and the cells' cross-sections.
+    const bool corner = sharp && l[2] / total >= corner_threshold;
+    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large.
+    const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
+    return VcmFlags{score, corner, edge};
+  };
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     Eigen::Vector3d l = analysis.eigenvalues.row(i).transpose();
@@ -608,18 +617,10 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
       if (e3.dot(analysis.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
       result.edge_directions.row(i) = e3.transpose();
     }
-    const double total = l.sum();
-    const double score = total > 0.0 ? l[1] / total : 0.0;  // §7.2 step 2c
-    result.edge_scores[i] = score;
-    const bool sharp = score >= options.threshold;
-    // §7.1.1: a corner is a sharp point whose normal cone is wide across too (l3 large). The cone
-    // test alone is weaker than the edge test (corner_threshold_for_angle(α) ≈ α²/16 < α²/12), and
-    // on smooth parts l2 ≈ l3 both carry the curvature and the cells' cross-sections.
-    const bool corner = sharp && l[2] / total >= corner_threshold;
-    result.corner[i] = corner ? 1 : 0;
-    // §7.2.1 edges-only: the normal cone is one-dimensional, l2/l3 large.
-    const bool edge = sharp && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
-    result.edge[i] = edge ? 1 : 0;
+    const VcmFlags flags = vcm_flags(l);
+    result.edge_scores[i] = flags.score;
+    result.corner[i] = flags.corner ? 1 : 0;
+    result.edge[i] = flags.edge ? 1 : 0;
   });
   // Step 4, with the second look at r/2 for the points near vertices.
   std::vector<char> several = several_creases(points, convolution_radius, options, result);
@@ -635,10 +636,9 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
                                                 {.kernel = options.kernel,
                                                  .neighbor_count = half_neighbor_count(options),
                                                  .threads = options.threads});
-    const auto sharp_at_half = [&](const Eigen::Vector3d& l) {
-      const double total = l.sum();
-      return total > 0.0 && l[1] / total >= options.threshold &&  // §7.2 step 2c, and no corner (§7.1.1)
-             l[2] / total < corner_threshold && (!options.edges_only || l[1] >= options.edge_ratio * std::max(0.0, l[2]));
+    const auto sharp_at_half = [&](const Eigen::Vector3d& l) {  // an edge of step 3, and no corner
+      const VcmFlags flags = vcm_flags(l);
+      return flags.edge && !flags.corner;
     };
     second_look_at_half(points, convolution_radius, options, vcm_at_half, sharp_at_half, near_miss, several, result);
   }
