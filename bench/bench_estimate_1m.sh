@@ -45,8 +45,8 @@ trap 'rm -rf "$work_dir"' EXIT
 cloud="$work_dir/icosahedron.ply"
 "$cloud_tool" "$cloud" --count "$point_count" --seed "$seed" --noise "$noise"
 
-# Median of the numbers on standard input, one per line.
-median() { sort -g | awk '{ value[NR] = $1 } END { if (NR == 0) print "n/a"; else if (NR % 2) print value[(NR + 1) / 2]; else print (value[NR / 2] + value[NR / 2 + 1]) / 2 }'; }
+# shellcheck source=bench/bench_common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/bench_common.sh"  # median
 
 echo "vcm estimate end to end: $point_count points on the unit icosahedron (seed $seed, noise $noise)"
 echo "program: $vcm_program ($(git rev-parse --short HEAD 2> /dev/null || echo 'unknown revision')), $(nproc) cores, threads: ${THREADS:-all (vcm default)}"

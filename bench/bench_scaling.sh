@@ -91,16 +91,10 @@ if [[ " $sections " == *" cgal "* ]]; then
   [[ -x "$cgal_program" ]] || fail "no bench_vs_cgal at '$cgal_program' (needs libcgal-dev and -DVCM_BUILD_BENCH=ON)"
 fi
 
-if [[ -n "${WORK_DIR:-}" ]]; then
-  work_dir=$WORK_DIR
-  mkdir -p "$work_dir"
-else
-  work_dir=$(mktemp -d "${TMPDIR:-/tmp}/vcm_bench_scaling.XXXXXX")
-  trap 'rm -rf "$work_dir"' EXIT
-fi
+# shellcheck source=bench/bench_common.sh
+source "$script_dir/bench_common.sh"
+bench_work_dir vcm_bench_scaling
 
-# Median of the numbers on standard input, one per line.
-median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "n/a"; else if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 load1() { cut -d' ' -f1 /proc/loadavg; }
 
 # Waits while the 1-minute load average is above MAX_LOAD, 60 s at a time, at most LOAD_WAIT

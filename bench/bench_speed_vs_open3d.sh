@@ -41,16 +41,10 @@ fail() { echo "bench_speed_vs_open3d.sh: $*" >&2; exit 1; }
 "$python" -c "import open3d" 2> /dev/null || fail "$python cannot import open3d (apt-get install python3-open3d)"
 [[ "$run_count" =~ ^[1-9][0-9]*$ ]] || fail "RUNS must be a positive integer, got '$run_count'"
 
-if [[ -n "${WORK_DIR:-}" ]]; then
-  work_dir=$WORK_DIR
-  mkdir -p "$work_dir"
-else
-  work_dir=$(mktemp -d "${TMPDIR:-/tmp}/vcm_speed.XXXXXX")
-  trap 'rm -rf "$work_dir"' EXIT
-fi
+# shellcheck source=bench/bench_common.sh
+source "$script_dir/bench_common.sh"
+bench_work_dir vcm_speed
 
-# median of the numbers on stdin
-median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) print "nan"; else if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 # seconds in the first vcm stderr line matching $2 ("... done (12.3 s...)")
 stage_seconds() { grep -m1 "$2" "$1" | sed -E 's/.*done \(([0-9.]+) s.*/\1/'; }
 
