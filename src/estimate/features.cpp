@@ -417,6 +417,80 @@ void second_look_at_half(const Points& points, double convolution_radius, const 
   });
 }
 
+// Step 5 (features.h), with R > r: along the crease lines. A crease is straight at the scale of
+// r, so its direction can be read from the edge points farther along it, whose B(p, r) holds no
+// other crease: near a vertex, and under noise, their e3 is better than the blend of normals that
+// the VCM of B(p, r) holds. An edge point is "on a straight crease" when the e3 e3ᵀ of the edge
+// points of B(p, r) share one axis to kStraightShare. Every sharp point (an edge, or a point
+// whose edge score passes T) that lies within kLineTolerance · r of the lines of at least
+// kLineSupport such points within kLineReach · r, lines whose directions share one axis to
+// kLineShare, is an edge with that axis as e3, and no corner. Chosen on Table 2
+// (docs/experiments.md): α1 falls on every row (0.26 → 0.18° without noise, 3.08 → 2.87° at noise
+// 0.1) and the real edges' distance to the detected ones with it (δ′1 0.0374 → 0.0290 at noise
+// 0.1), where the second look at r/2 alone left the edges about 0.8r short of every vertex (B(p,
+// r/2) holds too few samples against that noise). Near a vertex the lines of the other creases
+// pass within the tolerance only within 0.2r / sin 60° ≈ 0.23r of it, and there the directions
+// of the lines that pass disagree (below kLineShare).
+constexpr double kStraightShare = 0.99;
+constexpr double kLineTolerance = 0.2;
+constexpr double kLineReach = 2.0;
+constexpr int kLineSupport = 10;
+constexpr double kLineShare = 0.95;
+
+void along_crease_lines(const Points& points, double convolution_radius, const FeatureOptions& options,
+                        Features& result) {
+  const auto count = static_cast<std::size_t>(points.rows());
+  if (result.edge.sum() == 0) return;
+  const CovarianceList sums = summed_edge_directions(
+      points, result.edge_directions, [&](Eigen::Index i) { return result.edge[i] != 0; }, convolution_radius,
+      options.neighbor_count, options);
+  std::vector<Eigen::Index> straight;
+  for (std::size_t k = 0; k < count; ++k)
+    if (result.edge[static_cast<Eigen::Index>(k)] != 0 && largest_share(sums[k]) >= kStraightShare)
+      straight.push_back(static_cast<Eigen::Index>(k));
+  if (straight.empty()) return;
+  Points line_points(static_cast<Eigen::Index>(straight.size()), 3);
+  Points line_directions(static_cast<Eigen::Index>(straight.size()), 3);
+  for (std::size_t n = 0; n < straight.size(); ++n) {
+    line_points.row(static_cast<Eigen::Index>(n)) = points.row(straight[n]);
+    line_directions.row(static_cast<Eigen::Index>(n)) = result.edge_directions.row(straight[n]);
+  }
+  const KdTree lines(line_points);
+  const double tolerance = kLineTolerance * convolution_radius;
+  Points directions = result.edge_directions;
+  std::vector<char> on_line(count, 0);
+  detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    if (result.edge[i] == 0 && !(result.edge_scores[i] >= options.threshold)) return;
+    const Eigen::Vector3d p = points.row(i).transpose();
+    std::vector<Neighbor> found;
+    lines.within_radius(p, kLineReach * convolution_radius, found);
+    Covariance sum = Covariance::Zero();
+    int support = 0;
+    for (const Neighbor& line : found) {
+      const Eigen::Vector3d direction = line_directions.row(line.index).transpose();
+      const Eigen::Vector3d offset = p - line_points.row(line.index).transpose();
+      if (offset.cross(direction).norm() >= tolerance) continue;  // p is off this line
+      sum += direction * direction.transpose();
+      ++support;
+    }
+    if (support < kLineSupport) return;
+    const Eigen::SelfAdjointEigenSolver<Covariance> solver(sum);
+    if (solver.eigenvalues()[2] < kLineShare * sum.trace()) return;
+    Eigen::Vector3d e3 = solver.eigenvectors().col(2);
+    if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
+    directions.row(i) = e3.transpose();
+    on_line[k] = 1;
+  });
+  for (std::size_t k = 0; k < count; ++k) {
+    if (on_line[k] == 0) continue;
+    const auto i = static_cast<Eigen::Index>(k);
+    result.edge[i] = 1;
+    result.corner[i] = 0;
+    result.edge_directions.row(i) = directions.row(i);
+  }
+}
+
 // Hysteresis of the CellAxes tests (features.h): the core points that have at least
 // kCoreSupport other core points within `support_radius`.
 constexpr int kCoreSupport = 3;
@@ -643,6 +717,8 @@ Features features(const Points& points, const CovarianceList& vcm, const Analysi
     second_look_at_half(points, convolution_radius, options, vcm_at_half, sharp_at_half, near_miss, several, result);
   }
   mark_several_creases(several, options, result);
+  // Step 5: along the crease lines.
+  along_crease_lines(points, convolution_radius, options, result);
   return result;
 }
 

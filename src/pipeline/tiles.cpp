@@ -153,14 +153,14 @@ double tile_halo(const Points& points, const EstimateOptions& options, const det
 
 std::string detail::halo_formula(const EstimateOptions& options, double offset_radius, double convolution_radius) {
   if (options.normals_only) return "max(2 R + r, 2 r)";
-  return offset_radius > convolution_radius ? "2 R + 2 r" : "3.5 r + max(2 R, 1.5 r)";
+  return offset_radius > convolution_radius ? "2 R + 5 r" : "3.5 r + max(2 R, 1.5 r)";
 }
 
 double halo_width(const EstimateOptions& options, double offset_radius, double convolution_radius) {
   const double R = offset_radius, r = convolution_radius;
   // docs/method.md, "Tiles": the reach of each stage, added along the chains that feed the output.
   if (options.normals_only) return std::max(2.0 * R + r, 2.0 * r);
-  if (R > r) return 2.0 * R + 2.0 * r;
+  if (R > r) return 2.0 * R + 5.0 * r;
   return 3.5 * r + std::max(2.0 * R, 1.5 * r);
 }
 

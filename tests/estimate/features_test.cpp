@@ -398,6 +398,46 @@ TEST(Features, SeveralCreasesMakeCorners) {
   EXPECT_EQ(one.edge_directions, two.edge_directions);
 }
 
+TEST(Features, AlongTheCreaseLines) {
+  // Step 5 (R > r) on an icosahedron with noise 0.1 uniform in a ball, r = 0.15 (Table 2's last
+  // row): B(p, r/2) holds too few samples against that noise for the second look, and without
+  // step 5 the detected edges stop far from the vertices. The crease's direction read farther
+  // along its line brings them closer, with a better e3.
+  const double R = 2.0, r = 0.15;
+  const GroundTruthSample ico = sample_shape(Shape::Icosahedron, 30000, {.noise = 0.1, .seed = 1});
+  const Points& points = ico.positions;
+  const CovarianceList vcm = compute_vcm(points, R);
+  const Analysis analysis = analyze(points, convolve(points, vcm, r));
+  const Features edges = features(points, vcm, analysis, r, {.edges_only = true});
+  std::vector<Eigen::Vector3d> vertices;
+  for (const LineSegment& edge : ico.sharp_edges)
+    for (const Eigen::Vector3d& end : {edge.start, edge.end})
+      if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::Vector3d& v) { return (v - end).norm() < 1e-9; }))
+        vertices.push_back(end);
+  double farthest_gap = 0.0;
+  for (const Eigen::Vector3d& vertex : vertices) {
+    double gap = 1e9;
+    for (Eigen::Index i = 0; i < points.rows(); ++i)
+      if (edges.edge[i] != 0) gap = std::min(gap, (points.row(i).transpose() - vertex).norm());
+    farthest_gap = std::max(farthest_gap, gap);
+  }
+  double error = 0.0;
+  for (Eigen::Index i = 0; i < points.rows(); ++i)
+    if (edges.edge[i] != 0)
+      error += std::acos(std::min(1.0, std::abs(edges.edge_directions.row(i).dot(ico.feature_directions.row(i))))) * 180 / kPi;
+  error /= static_cast<double>(edges.edge.sum());
+  std::printf("[along the crease lines] %d edge points, mean e3 error %.2f deg, within %.3g r of every vertex\n",
+              edges.edge.sum(), error, farthest_gap / r);
+  EXPECT_LT(error, 3.8) << "without step 5: 4.31 deg on this cloud";
+  EXPECT_LT(farthest_gap, 0.8 * r);
+
+  FeatureOptions one_thread{.edges_only = true, .threads = 1}, two_threads{.edges_only = true, .threads = 2};
+  const Features one = features(points, vcm, analysis, r, one_thread), two = features(points, vcm, analysis, r, two_threads);
+  EXPECT_EQ(one.edge, two.edge);
+  EXPECT_EQ(one.corner, two.corner);
+  EXPECT_EQ(one.edge_directions, two.edge_directions);
+}
+
 TEST(Features, RejectsBadArguments) {
   const Points points = testing::sphere_points(4000, 1.0, 1);  // B(p, 0.2) holds ≈ 40 points
   const CovarianceList vcm = compute_vcm(points, 0.5);

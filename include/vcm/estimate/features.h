@@ -131,6 +131,13 @@ struct FeatureOptions {
 ///    look at r/2: if the VCM convolved over B(p, r/2) is sharp and no corner at p, and its e3 at
 ///    the points of B(p, r/2) sharp at r and at r/2 share one axis, the point is an edge with that
 ///    e3, and no corner (its edge score stays that of r). Knn: the r/2 balls hold max(6, k/4).
+/// 5. With the VCM (R > r), along the crease lines: the edge points whose B(p, r) holds one
+///    straight crease (the e3 e3ᵀ of its edge points share one axis to 0.99) define lines (the
+///    point, its e3). A sharp point (edge, or edge score ≥ T) within 0.2r of the lines of at least
+///    10 of them within 2r, lines whose directions share one axis to 0.95, is an edge with that
+///    axis as e3, and no corner: near vertices and under noise the crease's direction farther
+///    along it is better than the blend that B(p, r) holds, and the edges reach closer to the
+///    vertices (Table 2 in docs/experiments.md).
 ///
 /// @param[in] points              #P by 3, the cloud that `vcm` belongs to
 /// @param[in] vcm                 #P matrices V(p) from compute_vcm (unconvolved)

@@ -30,7 +30,7 @@ struct Tile {
 
 /// The width of the halo that makes a tile's estimates of its own points exact, for the exact 3D
 /// pipeline with these options and radii R (offset) and r (convolution): 3.5r + max(2R, 1.5r)
-/// with R ≤ r (the cell-axis feature tests), 2R + 2r with R > r, max(2R + r, 2r) with
+/// with R ≤ r (the cell-axis feature tests), 2R + 5r with R > r, max(2R + r, 2r) with
 /// normals_only (the derivation, stage by stage, is in docs/method.md, "Tiles"). A worst case:
 /// the feature tests' chains of neighbourhoods rarely all point the same way. For Kernel::Knn pass as r the larger of r and
 /// the largest distance from a point to its max(k, 6)-th nearest sample.
