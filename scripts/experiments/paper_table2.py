@@ -135,7 +135,8 @@ if any(name.startswith("δ′") for (_, _, name, _, _) in worse):
       "whose B(p, r) holds edge points of two creases are corners, not edges, with --edges-only, unless "
       "B(p, r/2) sees one crease (docs/method.md, step 4 of the feature rules, and its second look at r/2): "
       "D stops about 0.6r from each vertex (1.15r at r alone), which keeps α1 below the paper's; on the "
-      "noisy rows the creases' bands are wider and the second look at r/2 sees fewer points.")
+      "noisy rows the creases' bands are wider and the second look at r/2 sees fewer points, and the sharp "
+      "points on the line of a straight crease take its direction (step 5, along the crease lines).")
 w("\nThe same rows without --edges-only (D also holds the corner points, `edge` = edge_score ≥ T):\n")
 w("| noise | r | |D| | " + " | ".join(NAMES) + " |")
 w("|---|---|---|" + "---|" * len(NAMES))
