@@ -184,7 +184,7 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
     throw std::invalid_argument("max_fit_points must be >= 6, got " + std::to_string(options.max_fit_points));
   detail::check_threads(options.threads);
 
-  HeightFit fitted{fallback, analysis.normals};
+  HeightFit fitted{fallback, analysis.normals, Eigen::VectorXi::Zero(count)};
   Curvature& result = fitted.curvature;
   if (count == 0) return fitted;
   const KdTree tree(points);
@@ -230,6 +230,7 @@ HeightFit height_fit_curvature(const Points& points, const Analysis& analysis, d
     result.d2.row(i) = n.cross(d1).transpose();
     result.mean_abs_curvature[i] = result.k1[i] + result.k2[i];
     fitted.normals.row(i) = (n - fit.gradient[0] * t1 - fit.gradient[1] * t2).normalized().transpose();
+    fitted.fitted[i] = 1;
   });
   return fitted;
 }

@@ -230,19 +230,32 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
   // cells dominate and the tests read their axes instead.
   const FeatureMeasure measure = R <= r ? FeatureMeasure::CellAxes : FeatureMeasure::VoronoiCovariance;
   report_thresholds(options, threshold, measure, report);
-  Curvature ratio_curvatures =
-      curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
-  const double ratio_done = report.seconds();
-  HeightFit fit = height_fit_curvature(points, analysis, r, ratio_curvatures, fit_options);
-  const double fit_done = report.seconds();
   // docs/method.md, "Principal curvatures": the fit where R <= r (the default regime); eq. 6.10
   // in the paper's regime R > r, whose directions stay right where noise mixes close sheets of
-  // the surface (Fig. 11) and a fit of heights does not.
+  // the surface (Fig. 11) and a fit of heights does not. With the fit, eq. 6.10 is computed only
+  // where some fit failed, for those points.
   const bool use_fit = options.curvature == CurvatureEstimator::Fit || (options.curvature == CurvatureEstimator::Auto && R <= r);
+  HeightFit fit = height_fit_curvature(points, analysis, r, zero_curvature(points.rows()), fit_options);
+  const double fit_done = report.seconds();
+  const bool fit_failed_somewhere = (fit.fitted.array() == 0).any();
+  if (!use_fit || fit_failed_somewhere) {
+    Curvature ratio_curvatures =
+        curvature(points, vcm, analysis, r, {.kernel = kernel, .neighbor_count = options.neighbor_count, .threads = options.threads});
+    if (!use_fit) {
+      fit.curvature = std::move(ratio_curvatures);
+    } else {
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        if (fit.fitted[i] != 0) continue;
+        fit.curvature.k1[i] = ratio_curvatures.k1[i];
+        fit.curvature.k2[i] = ratio_curvatures.k2[i];
+        fit.curvature.d1.row(i) = ratio_curvatures.d1.row(i);
+        fit.curvature.d2.row(i) = ratio_curvatures.d2.row(i);
+        fit.curvature.mean_abs_curvature[i] = ratio_curvatures.mean_abs_curvature[i];
+      }
+    }
+  }
+  const double ratio_done = report.seconds();
   report.say("curvatures: %s", use_fit ? "quadric fit in the VCM's frame" : "eigenvalue ratios of the convolved VCM (eq. 6.10)");
-  // Only one of the two estimates is kept from here on (the other would add to the features' peak).
-  if (!use_fit) fit.curvature = std::move(ratio_curvatures);
-  ratio_curvatures = Curvature{};
   const Curvature& curvatures = fit.curvature;
   const Features flags = features(points, vcm, analysis, r,
                                   {.threshold = threshold,
@@ -252,9 +265,9 @@ Estimates detail::estimate_sorted(const EstimateOptions& options, const CloudCon
                                    .measure = measure,
                                    .min_angle = angle_for_threshold(threshold),
                                    .threads = options.threads});
-  report.say("curvatures and features done (%.2f s; eq. 6.10 to %.2f s, the fit to %.2f s): %lld edge, %lld corner, "
+  report.say("curvatures and features done (%.2f s; the fit to %.2f s, eq. 6.10 to %.2f s): %lld edge, %lld corner, "
              "%lld boundary points",
-             report.seconds(), ratio_done, fit_done, static_cast<long long>(flags.edge.sum()),
+             report.seconds(), fit_done, ratio_done, static_cast<long long>(flags.edge.sum()),
              static_cast<long long>(flags.corner.sum()), static_cast<long long>(flags.boundary.sum()));
   // Edge points take the normal of the face they lie on (crease_normals.h).
   result.normals = gather(crease_normals(points, fit.normals, flags.edge, r, {.threads = options.threads}), rank);

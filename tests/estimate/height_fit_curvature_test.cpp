@@ -57,6 +57,7 @@ TEST(HeightFitCurvature, SphereCurvaturesAndNormals) {
   EXPECT_NEAR(k1, 0.5, 0.005);
   EXPECT_NEAR(k2, 0.5, 0.005);
   EXPECT_LT(worst_normal, 0.05) << "the graph's normal at p is the sphere's to O(r³)";
+  EXPECT_EQ(fit.fitted.sum(), points.rows());
 }
 
 // A cylinder of radius 1: k1 = 1 along the circle, k2 = 0 along the axis; away from the open ends.
@@ -134,6 +135,7 @@ TEST(HeightFitCurvature, FallsBackWhereUndetermined) {
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     EXPECT_EQ(fit.curvature.k1[i], 7.0);
     EXPECT_EQ(fit.normals.row(i), p.analysis.normals.row(i));
+    EXPECT_EQ(fit.fitted[i], 0);
   }
 }
 

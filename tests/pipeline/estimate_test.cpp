@@ -44,6 +44,40 @@ std::string expect_invalid(const vcm::EstimateOptions& options, const vcm::Point
   return "";
 }
 
+TEST(Estimate, WhereTheFitFailsTheCurvatureIsEquationSixTen) {
+  // A dense unit sphere and three short rows of 4 samples far from it and from each other: a
+  // row's fit has fewer than 6 samples within 2r, so the fit run writes eq. 6.10's k1 k2 there
+  // (computed only because some fit failed), and the quadric's elsewhere.
+  const Eigen::Index sphere = 2000, rows = 3, per_row = 4;
+  vcm::Points points(sphere + rows * per_row, 3);
+  std::mt19937 random(5);
+  std::normal_distribution<double> gaussian;
+  for (Eigen::Index i = 0; i < sphere; ++i) {
+    const Eigen::Vector3d p(gaussian(random), gaussian(random), gaussian(random));
+    points.row(i) = p.normalized().transpose();
+  }
+  for (Eigen::Index row = 0; row < rows; ++row)
+    for (Eigen::Index k = 0; k < per_row; ++k) {
+      Eigen::Vector3d p = 5.0 * Eigen::Vector3d::Unit(row);
+      p += 0.1 * static_cast<double>(k) * Eigen::Vector3d::Unit((row + 1) % 3) + 0.03 * static_cast<double>(k * k) * Eigen::Vector3d::Unit((row + 2) % 3);
+      points.row(sphere + row * per_row + k) = p.transpose();
+    }
+  const vcm::EstimateOptions fit{.offset_radius = 0.25, .convolution_radius = 0.25, .curvature = vcm::CurvatureEstimator::Fit};
+  vcm::EstimateOptions ratios = fit;
+  ratios.curvature = vcm::CurvatureEstimator::EigenvalueRatios;
+  const vcm::Estimates with_fit = vcm::estimate(points, fit), with_ratios = vcm::estimate(points, ratios);
+  double ratio_sum = 0.0;
+  for (Eigen::Index i = sphere; i < points.rows(); ++i) {
+    ratio_sum += with_ratios.principal_curvatures(i, 0);
+    EXPECT_EQ(with_fit.principal_curvatures.row(i), with_ratios.principal_curvatures.row(i)) << "row " << i;
+  }
+  EXPECT_GT(ratio_sum, 0.0) << "eq. 6.10 is not the fit's zero fallback on the rows";
+  double fitted_k1 = 0.0;
+  for (Eigen::Index i = 0; i < sphere; ++i) fitted_k1 += with_fit.principal_curvatures(i, 0) / static_cast<double>(sphere);
+  EXPECT_NEAR(fitted_k1, 1.0, 0.05);
+  EXPECT_NE(with_fit.principal_curvatures.topRows(sphere), with_ratios.principal_curvatures.topRows(sphere));
+}
+
 TEST(Estimate, OneLibraryCallWritesTheBytesOfTheCli) {
   const fs::path folder = fs::temp_directory_path() / ("vcm_pipeline_test_" + std::to_string(::getpid()));
   fs::create_directories(folder);

@@ -40,6 +40,9 @@ struct HeightFit {
   /// O(κr) tilt of an averaged normal where B(p, r) ∩ S is one-sided (open borders) or curved
   /// unevenly, which no covariance of B(p, r) can.
   Points normals;
+  /// #P: 1 where the quadric fit gave the point's values, 0 where `fallback`'s curvature and
+  /// analysis's normal stay (too few samples, or a degenerate fit).
+  Eigen::VectorXi fitted;
 };
 
 /// At each point p, with the frame (t₁, t₂, n) of analysis (n = e1, t₁ = e2, t₂ = e3), the
