@@ -168,6 +168,7 @@ Estimates detail::estimate_monte_carlo(const PointsNd& points, const EstimateOpt
     report.say("voronoi covariance done (%.2f s)", report.seconds());
     any_dimension_estimates(points, vcm, r, options, result);
   }
+  detail::warn_if_mostly_features(result, report);  // D ≤ 3: the same warnings as the exact method
   return result;
 }
 

@@ -137,6 +137,11 @@ TEST_F(EstimateCommand, WarnsOnSparseBallsAndMostlyEdgeOutput) {
   const RunResult plain = run_vcm("estimate " + input + " -o " + (folder_ / "c.ply").string());
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   EXPECT_EQ(plain.output.find("warning"), std::string::npos) << plain.output;
+  // The Monte-Carlo method warns alike (its default R = 10 r, the paper's regime).
+  const RunResult monte_carlo = run_vcm("estimate " + input + " -o " + (folder_ / "d.ply").string() +
+                                        " --method monte-carlo -r 0.15 -R 0.16");
+  ASSERT_EQ(monte_carlo.exit_code, 0) << monte_carlo.output;
+  EXPECT_NE(monte_carlo.output.find("of the points are flagged as sharp edges"), std::string::npos) << monte_carlo.output;
 }
 
 // The radii are derived from the cloud in input order (the pipeline itself runs on a sorted
