@@ -45,9 +45,10 @@ void check_range(const char* option, Integer value, Integer low, Integer high) {
 // too little (a 3,000-point sphere with r = 0.1 holds ~7). Sampled, as suggest_radii does.
 constexpr double kFewestMeanNeighbours = 15.0;
 
-// From the probes' ball counts (default_radii.h: probe_rows), as the fit's typical count.
-void warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolution_radius, Kernel kernel,
-                    const detail::Report& report, std::vector<std::string>& warnings) {
+}  // namespace
+
+void detail::warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolution_radius, Kernel kernel,
+                            const Report& report, std::vector<std::string>& warnings) {
   if (kernel == Kernel::Knn || probe_ball_counts.empty()) return;
   double total = 0.0;
   for (const int count : probe_ball_counts) total += count;
@@ -61,8 +62,6 @@ void warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolutio
     report.warn(warnings, text);
   }
 }
-
-}  // namespace
 
 // Most of a cloud on a crease or a border means the radii do not fit it (noise above R/10, r
 // below the spacing, or a cloud of scattered points), not that the surface is all edges.
@@ -162,7 +161,7 @@ detail::CloudContext detail::cloud_context(const Radii& radii, const Eigen::Vect
              options.kernel == Kernel::Knn ? (", k = " + std::to_string(options.neighbor_count)).c_str() : "");
   context.orientation_centre = centroid;
   if (options.kernel != Kernel::Knn) context.typical_ball_count = median_ball_count(probe_ball_counts);
-  warn_if_sparse(probe_ball_counts, r, options.kernel, report, context.warnings);
+  detail::warn_if_sparse(probe_ball_counts, r, options.kernel, report, context.warnings);
   return context;
 }
 

@@ -6,6 +6,7 @@
 #include "vcm/covariance/convolve.h"
 #include "vcm/estimate/analyze.h"
 #include "vcm/estimate/curvature.h"
+#include "vcm/estimate/default_radii.h"
 #include "vcm/estimate/features.h"
 #include "vcm/montecarlo/analyze_nd.h"
 #include "vcm/montecarlo/convolve_nd.h"
@@ -146,6 +147,15 @@ Estimates detail::estimate_monte_carlo(const PointsNd& points, const EstimateOpt
   result.offset_radius = R;
   result.convolution_radius = r;
   report.say("R = %.6g, r = %.6g, method = %s", R, r, detail::method_name(options.method));
+  if (options.kernel != Kernel::Knn && points.rows() > 0) {  // the exact method's sparse-ball warning
+    const KdTreeNd tree(points);
+    std::vector<int> ball_counts;
+    for (const Eigen::Index row : probe_rows(points.rows())) {
+      const Eigen::VectorXd probe = points.row(row).transpose();
+      ball_counts.push_back(static_cast<int>(tree.count_within_radius(probe.data(), r)));
+    }
+    detail::warn_if_sparse(ball_counts, r, options.kernel, report, result.warnings);
+  }
   if (dimension == 2) {
     const Points2 planar = points;
     CovarianceList2 vcm;

@@ -64,6 +64,11 @@ struct SpatialCopy {
 /// The warnings when most points are edges or open border (radii that do not fit the cloud).
 void warn_if_mostly_features(Estimates& estimates, const Report& report);
 
+/// The sparse-ball warning (docs/method.md, "Warnings") from the samples within r of the probes
+/// (default_radii.h: probe_rows): their mean below 15. Nothing with Kernel::Knn or no probes.
+void warn_if_sparse(const std::vector<int>& probe_ball_counts, double convolution_radius, Kernel kernel,
+                    const Report& report, std::vector<std::string>& warnings);
+
 /// The same from the shares of edge and open-border points (0 to 1), the warnings appended.
 void warn_if_mostly_features(double edge_share, double boundary_share, std::vector<std::string>& warnings,
                              const Report& report);

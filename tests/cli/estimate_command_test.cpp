@@ -142,6 +142,10 @@ TEST_F(EstimateCommand, WarnsOnSparseBallsAndMostlyEdgeOutput) {
                                         " --method monte-carlo -r 0.15 -R 0.16");
   ASSERT_EQ(monte_carlo.exit_code, 0) << monte_carlo.output;
   EXPECT_NE(monte_carlo.output.find("of the points are flagged as sharp edges"), std::string::npos) << monte_carlo.output;
+  const RunResult sparse_monte_carlo = run_vcm("estimate " + input + " -o " + (folder_ / "e.ply").string() +
+                                               " --method monte-carlo -r 0.06");
+  ASSERT_EQ(sparse_monte_carlo.exit_code, 0) << sparse_monte_carlo.output;
+  EXPECT_NE(sparse_monte_carlo.output.find("warning: B(p, r) holds"), std::string::npos) << sparse_monte_carlo.output;
 }
 
 // The radii are derived from the cloud in input order (the pipeline itself runs on a sorted
