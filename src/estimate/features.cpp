@@ -463,7 +463,7 @@ void along_crease_lines(const Points& points, double convolution_radius, const F
     const auto i = static_cast<Eigen::Index>(k);
     if (result.edge[i] == 0 && !(result.edge_scores[i] >= options.threshold)) return;
     const Eigen::Vector3d p = points.row(i).transpose();
-    std::vector<Neighbor> found;
+    thread_local std::vector<Neighbor> found;
     lines.within_radius(p, kLineReach * convolution_radius, found);
     Covariance sum = Covariance::Zero();
     int support = 0;
