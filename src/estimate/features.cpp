@@ -457,8 +457,7 @@ void along_crease_lines(const Points& points, double convolution_radius, const F
   }
   const KdTree lines(line_points);
   const double tolerance = kLineTolerance * convolution_radius;
-  Points directions = result.edge_directions;
-  std::vector<char> on_line(count, 0);
+  // Each point reads and writes only its own row of `result`; the lines are a copy.
   detail::for_each_index(count, options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     if (result.edge[i] == 0 && !(result.edge_scores[i] >= options.threshold)) return;
@@ -479,16 +478,10 @@ void along_crease_lines(const Points& points, double convolution_radius, const F
     if (solver.eigenvalues()[2] < kLineShare * sum.trace()) return;
     Eigen::Vector3d e3 = solver.eigenvectors().col(2);
     if (e3.dot(result.edge_directions.row(i).transpose()) < 0.0) e3 = -e3;  // keep the sign convention
-    directions.row(i) = e3.transpose();
-    on_line[k] = 1;
-  });
-  for (std::size_t k = 0; k < count; ++k) {
-    if (on_line[k] == 0) continue;
-    const auto i = static_cast<Eigen::Index>(k);
+    result.edge_directions.row(i) = e3.transpose();
     result.edge[i] = 1;
     result.corner[i] = 0;
-    result.edge_directions.row(i) = directions.row(i);
-  }
+  });
 }
 
 // Hysteresis of the CellAxes tests (features.h): the core points that have at least

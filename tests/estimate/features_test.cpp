@@ -334,6 +334,40 @@ TEST(Features, CellAxesSmoothTorusHasNoEdges) {
   }
 }
 
+// The distinct ends of a shape's sharp edges (the icosahedron's 12 vertices).
+std::vector<Eigen::Vector3d> edge_ends(const GroundTruthSample& shape) {
+  std::vector<Eigen::Vector3d> ends;
+  for (const LineSegment& edge : shape.sharp_edges)
+    for (const Eigen::Vector3d& end : {edge.start, edge.end})
+      if (std::none_of(ends.begin(), ends.end(), [&](const Eigen::Vector3d& v) { return (v - end).norm() < 1e-9; }))
+        ends.push_back(end);
+  return ends;
+}
+
+// The distance from a vertex to its nearest edge point, largest over the vertices.
+double farthest_vertex_gap(const Points& points, const Features& flags, const std::vector<Eigen::Vector3d>& vertices) {
+  double farthest_gap = 0.0;
+  for (const Eigen::Vector3d& vertex : vertices) {
+    double gap = 1e9;
+    for (Eigen::Index i = 0; i < points.rows(); ++i)
+      if (flags.edge[i] != 0) gap = std::min(gap, (points.row(i).transpose() - vertex).norm());
+    farthest_gap = std::max(farthest_gap, gap);
+  }
+  return farthest_gap;
+}
+
+// features() with one thread and with two write the same flags and directions.
+void expect_same_for_one_and_two_threads(const Points& points, const CovarianceList& vcm, const Analysis& analysis,
+                                         double r, const FeatureOptions& options) {
+  FeatureOptions one_thread = options, two_threads = options;
+  one_thread.threads = 1;
+  two_threads.threads = 2;
+  const Features one = features(points, vcm, analysis, r, one_thread), two = features(points, vcm, analysis, r, two_threads);
+  EXPECT_EQ(one.edge, two.edge);
+  EXPECT_EQ(one.corner, two.corner);
+  EXPECT_EQ(one.edge_directions, two.edge_directions);
+}
+
 // Near a vertex B(p, r) holds two or more creases and e3 follows none: those points are corners,
 // so with edges only the remaining edge points keep the direction of their crease. The
 // icosahedron of Table 2 (five creases meet at 60°), with the points that the l2/l3 test alone
@@ -371,31 +405,16 @@ TEST(Features, SeveralCreasesMakeCorners) {
   // the vertex has a B(p, r/2) that misses the other creases, so the detected edges reach within
   // about that of every vertex; at r alone they would stop where B(p, r) holds a fifth of a second
   // crease, about 1.15r away.
-  std::vector<Eigen::Vector3d> vertices;
-  for (const LineSegment& edge : ico.sharp_edges)
-    for (const Eigen::Vector3d& end : {edge.start, edge.end})
-      if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::Vector3d& v) { return (v - end).norm() < 1e-9; }))
-        vertices.push_back(end);
+  const std::vector<Eigen::Vector3d> vertices = edge_ends(ico);
   ASSERT_EQ(vertices.size(), 12U);
-  double farthest_gap = 0.0;
-  for (const Eigen::Vector3d& vertex : vertices) {
-    double gap = 1e9;
-    for (Eigen::Index i = 0; i < points.rows(); ++i)
-      if (edges_only.edge[i] != 0) gap = std::min(gap, (points.row(i).transpose() - vertex).norm());
-    farthest_gap = std::max(farthest_gap, gap);
-    EXPECT_GT(gap, 0.4 * r) << "B(p, r/2) within 0.4r of a vertex holds other creases";
-  }
+  for (const Eigen::Vector3d& vertex : vertices)
+    EXPECT_GT(farthest_vertex_gap(points, edges_only, {vertex}), 0.4 * r) << "B(p, r/2) within 0.4r of a vertex holds other creases";
+  const double farthest_gap = farthest_vertex_gap(points, edges_only, vertices);
   std::printf("[several creases] the detected edges reach within %.3g r of every vertex\n", farthest_gap / r);
   EXPECT_LT(farthest_gap, 0.9 * r);
 
   // The same with one thread and two (the second look's sums and the flags it writes).
-  FeatureOptions one_thread = options, two_threads = options;
-  one_thread.threads = 1;
-  two_threads.threads = 2;
-  const Features one = features(points, vcm, analysis, r, one_thread), two = features(points, vcm, analysis, r, two_threads);
-  EXPECT_EQ(one.edge, two.edge);
-  EXPECT_EQ(one.corner, two.corner);
-  EXPECT_EQ(one.edge_directions, two.edge_directions);
+  expect_same_for_one_and_two_threads(points, vcm, analysis, r, options);
 }
 
 TEST(Features, AlongTheCreaseLines) {
@@ -408,19 +427,9 @@ TEST(Features, AlongTheCreaseLines) {
   const Points& points = ico.positions;
   const CovarianceList vcm = compute_vcm(points, R);
   const Analysis analysis = analyze(points, convolve(points, vcm, r));
-  const Features edges = features(points, vcm, analysis, r, {.edges_only = true});
-  std::vector<Eigen::Vector3d> vertices;
-  for (const LineSegment& edge : ico.sharp_edges)
-    for (const Eigen::Vector3d& end : {edge.start, edge.end})
-      if (std::none_of(vertices.begin(), vertices.end(), [&](const Eigen::Vector3d& v) { return (v - end).norm() < 1e-9; }))
-        vertices.push_back(end);
-  double farthest_gap = 0.0;
-  for (const Eigen::Vector3d& vertex : vertices) {
-    double gap = 1e9;
-    for (Eigen::Index i = 0; i < points.rows(); ++i)
-      if (edges.edge[i] != 0) gap = std::min(gap, (points.row(i).transpose() - vertex).norm());
-    farthest_gap = std::max(farthest_gap, gap);
-  }
+  const FeatureOptions options{.edges_only = true};
+  const Features edges = features(points, vcm, analysis, r, options);
+  const double farthest_gap = farthest_vertex_gap(points, edges, edge_ends(ico));
   double error = 0.0;
   for (Eigen::Index i = 0; i < points.rows(); ++i)
     if (edges.edge[i] != 0)
@@ -430,12 +439,7 @@ TEST(Features, AlongTheCreaseLines) {
               edges.edge.sum(), error, farthest_gap / r);
   EXPECT_LT(error, 3.8) << "without step 5: 4.31 deg on this cloud";
   EXPECT_LT(farthest_gap, 0.8 * r);
-
-  FeatureOptions one_thread{.edges_only = true, .threads = 1}, two_threads{.edges_only = true, .threads = 2};
-  const Features one = features(points, vcm, analysis, r, one_thread), two = features(points, vcm, analysis, r, two_threads);
-  EXPECT_EQ(one.edge, two.edge);
-  EXPECT_EQ(one.corner, two.corner);
-  EXPECT_EQ(one.edge_directions, two.edge_directions);
+  expect_same_for_one_and_two_threads(points, vcm, analysis, r, options);
 }
 
 TEST(Features, RejectsBadArguments) {
