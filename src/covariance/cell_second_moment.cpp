@@ -248,6 +248,20 @@ std::array<double, 4> circle_breaks(const Eigen::Vector3d& y0, const Eigen::Vect
   return breaks;
 }
 
+// Whether the piece [t0, t1] of the edge y0 + t d (between its circle_breaks) lies in the disc
+// |y|² ≤ a². Its midpoint decides, except on an edge that does not cross the circle: there the
+// midpoint can be where the edge touches the circle (bisectors that meet symmetrically, as around
+// the corners of a tetrahedron with R = 1, leave edges tangent to a face's circle), and rounding
+// then put the whole edge inside the disc, V off by 1%; the end farther from the circle decides.
+bool piece_inside_disc(const Eigen::Vector3d& y0, const Eigen::Vector3d& d, double disc_radius_squared, double t0, double t1) {
+  if (t0 == 0.0 && t1 == 1.0) {
+    const double from_circle = y0.squaredNorm() - disc_radius_squared;
+    const double to_circle = (y0 + d).squaredNorm() - disc_radius_squared;
+    return (std::abs(from_circle) >= std::abs(to_circle) ? from_circle : to_circle) <= 0.0;
+  }
+  return (y0 + 0.5 * (t0 + t1) * d).squaredNorm() <= disc_radius_squared;
+}
+
 void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen::Vector3d& from,
               const Eigen::Vector3d& to, FaceSums& sums) {
   const double kappa = normal.dot(from.cross(to));  // dθ/dt · s²
@@ -258,8 +272,7 @@ void add_edge(const FaceConstants& k, const Eigen::Vector3d& normal, const Eigen
   for (int i = 0; i + 1 < 4; ++i) {
     const double t0 = breaks[i], t1 = breaks[i + 1];
     if (t1 <= t0) continue;
-    const Eigen::Vector3d y_mid = y0 + 0.5 * (t0 + t1) * d;
-    if (k.disc_radius > 0.0 && y_mid.squaredNorm() <= k.disc_radius * k.disc_radius)
+    if (k.disc_radius > 0.0 && piece_inside_disc(y0, d, k.disc_radius * k.disc_radius, t0, t1))
       add_inside_piece(k, y0, d, kappa, t0, t1, sums);
     else
       add_outside_piece(k, y0, d, kappa, t0, t1, sums);
@@ -384,7 +397,7 @@ Covariance closed_form_moment(const ConvexCell& cell, double radius, double& can
         for (int k = 0; k + 1 < 4; ++k) {
           const double t0 = breaks[k], t1 = breaks[k + 1];
           if (t1 <= t0) continue;
-          if ((y0 + 0.5 * (t0 + t1) * d).squaredNorm() <= a2) {
+          if (piece_inside_disc(y0, d, a2, t0, t1)) {
             add_inside_piece(constants, y0, d, kappa, t0, t1, inside);
             continue;
           }

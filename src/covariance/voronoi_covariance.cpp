@@ -8,7 +8,6 @@
 #include "vcm/spatial/kd_tree.h"
 #include "vcm/voronoi/delaunay_neighbors.h"
 #include "vcm/voronoi/voronoi_cell.h"
-#include "voronoi/clip_by_neighbors.h"
 #include "voronoi/delaunay_threads.h"
 
 #include <tbb/task_arena.h>
@@ -26,12 +25,11 @@ CovarianceList compute_vcm(const Points& points, double offset_radius,
   detail::validate_offset_radius(offset_radius);
   CovarianceList result(static_cast<std::size_t>(points.rows()));
   if (options.cell_method == CellMethod::Delaunay) {
-    // Each cell as soon as its site's list is read, in the triangulation's (spatially sorted) order.
-    const DelaunaySites sites = for_each_delaunay_star(
+    // Each cell as soon as it is read from its site's star, in the triangulation's (spatially
+    // sorted) order.
+    const DelaunaySites sites = for_each_voronoi_cell(
         points, {.threads = detail::delaunay_threads(options.threads), .offset_radius = offset_radius},
-        [&](Eigen::Index site, int copy_count, std::span<const Eigen::Index> neighbors) {
-          thread_local ConvexCell cell;
-          detail::clip_by_neighbors(points, site, neighbors.data(), neighbors.data() + neighbors.size(), offset_radius, cell);
+        [&](Eigen::Index site, int copy_count, const ConvexCell& cell) {
           // eq. 2.1, cell centred at p; bit-identical copies share one cell, each gets an equal share.
           result[static_cast<std::size_t>(site)] = cell_second_moment(cell, offset_radius) / copy_count;
         },

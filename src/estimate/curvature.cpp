@@ -99,6 +99,10 @@ Curvature curvature(const Points& points, const CovarianceList& vcm, const Analy
   detail::for_each_index(static_cast<std::size_t>(count), options.threads, nullptr, [&](std::size_t k) {
     const auto i = static_cast<Eigen::Index>(k);
     Covariance m = from_analysis(analysis, i);
+    // Eigenvalues within rounding of 0 (of m before the noise's thickness is subtracted) count as
+    // 0: their square roots below would turn rounding into curvature (1e-16 of l1 gives κ ≈ 1e-8/r,
+    // the same bits in a tile and in core as any rounding difference of V would move).
+    const double rounding = 1e-13 * m.cwiseAbs().maxCoeff();
     if (!thickness.empty()) m -= thickness[k];
     const Eigen::SelfAdjointEigenSolver<Covariance> solver(m);
     const Eigen::Vector3d l = solver.eigenvalues();  // ascending: l3, l2, l1
@@ -109,7 +113,7 @@ Curvature curvature(const Points& points, const CovarianceList& vcm, const Analy
     result.d2.row(i) = n.cross(d1).transpose();
     double k1 = 0.0, k2 = 0.0;
     if (l[2] > 0.0 && radius[i] > 0.0) {
-      Eigen::Vector2d u(std::max(0.0, l[1]) / l[2], std::max(0.0, l[0]) / l[2]);
+      Eigen::Vector2d u(l[1] > rounding ? l[1] / l[2] : 0.0, l[0] > rounding ? l[0] / l[2] : 0.0);
       if (options.second_order) u = detail::invert_second_order(u, options.kernel);
       k1 = std::sqrt(u[0] / constant) / radius[i];
       k2 = std::sqrt(u[1] / constant) / radius[i];

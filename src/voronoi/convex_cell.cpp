@@ -72,12 +72,13 @@ std::uint32_t ConvexCell::crossing(std::uint32_t a, std::uint32_t b) {
   const std::uint32_t outside = distances_[a] > 0.0 ? a : b, inside = a ^ b ^ outside;
   for (std::uint32_t k = first_crossing_[outside]; k != kNone; k = crossings_[k].next)
     if (crossings_[k].inside == inside) return crossings_[k].vertex;
-  // Computed from the lower index, so both faces of the edge get the same point. One end is
-  // strictly inside and the other strictly outside the tolerance band: the fraction is in (0, 1).
-  const std::uint32_t low = std::min(a, b), high = std::max(a, b);
-  const double d_low = distances_[low], d_high = distances_[high];
+  // Computed from the inside end, so both faces of the edge get the same point, and its rounding
+  // is that of its distance to the inside end: the outside end can lie far away (a Voronoi vertex
+  // 1000 R out, cut by the cube) without costing digits. One end is strictly inside and the other
+  // strictly outside the tolerance band: the fraction is in (0, 1).
+  const double d_inside = distances_[inside], d_outside = distances_[outside];
   const auto index = static_cast<std::uint32_t>(next_vertices_.size());
-  next_vertices_.push_back(vertices_[low] + (d_low / (d_low - d_high)) * (vertices_[high] - vertices_[low]));
+  next_vertices_.push_back(vertices_[inside] + (d_inside / (d_inside - d_outside)) * (vertices_[outside] - vertices_[inside]));
   crossings_.push_back({inside, index, first_crossing_[outside]});
   first_crossing_[outside] = static_cast<std::uint32_t>(crossings_.size() - 1);
   cut_.push_back(index);

@@ -15,6 +15,9 @@
 #include "common/copy_groups.h"
 #include "common/validate.h"
 #include "spatial/nearest_other_distances.h"
+#include "voronoi/address_map.h"
+#include "voronoi/clip_by_neighbors.h"
+#include "voronoi/star_cell.h"
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
@@ -64,6 +67,9 @@ constexpr int kLockGridCellsPerAxis = 50;  // CGAL's examples use 50; 125k locks
 // and the smallest row of each group, in row order.
 struct Sites : detail::CopyGroups {
   std::vector<Eigen::Index> representatives;
+  // What CGAL triangulated: the sites minus `centre` (perturbed), inside the frame if `framed`.
+  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+  bool framed = false;
 };
 
 Sites group_duplicates(const Points& points) {
@@ -90,14 +96,14 @@ double coordinate_hash(const Eigen::RowVector3d& point, int axis) {
 constexpr double kRelativePerturbation = 1e-9;
 
 std::vector<std::pair<Kernel::Point_3, Eigen::Index>> perturbed_sites(const Points& points,
-                                                                      const std::vector<Eigen::Index>& representatives) {
+                                                                      const std::vector<Eigen::Index>& representatives,
+                                                                      Eigen::RowVector3d& centre) {
   const std::size_t site_count = representatives.size();
   Points sites(static_cast<Eigen::Index>(site_count), 3);
   for (std::size_t k = 0; k < site_count; ++k) sites.row(static_cast<Eigen::Index>(k)) = points.row(representatives[k]);
   const std::vector<double> nearest_distance = detail::nearest_other_distances(sites);
-  const Eigen::RowVector3d centre =
-      site_count > 0 ? Eigen::RowVector3d(0.5 * (sites.colwise().minCoeff() + sites.colwise().maxCoeff()))
-                     : Eigen::RowVector3d::Zero();
+  centre = site_count > 0 ? Eigen::RowVector3d(0.5 * (sites.colwise().minCoeff() + sites.colwise().maxCoeff()))
+                          : Eigen::RowVector3d::Zero();
   std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input(site_count);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, site_count, 4096), [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
@@ -158,65 +164,9 @@ bool is_site(const Delaunay& triangulation, VertexHandle v) {
   return !triangulation.is_infinite(v) && v->info() >= 0;
 }
 
-// A set of addresses, open addressing, cleared in O(1) by bumping a stamp (per-thread scratch of
-// the star walk, which fills and empties it once per vertex).
-class AddressSet {
- public:
-  void clear() {
-    size_ = 0;
-    if (++stamp_ == 0) {  // wrapped around: forget every slot for real
-      std::fill(slots_.begin(), slots_.end(), Slot{});
-      stamp_ = 1;
-    }
-  }
-
-  // True if key was not there yet (and is now).
-  bool insert(const void* key) {
-    if (2 * (size_ + 1) > slots_.size()) grow();
-    if (!place(key)) return false;
-    ++size_;
-    return true;
-  }
-
- private:
-  struct Slot {
-    const void* key = nullptr;
-    std::uint32_t stamp = 0;
-  };
-
-  bool place(const void* key) {
-    const std::size_t mask = slots_.size() - 1;
-    // Fibonacci hashing: the top bits of the product mix every bit of the address.
-    std::size_t index = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(key) * 0x9E3779B97F4A7C15ull >> shift_);
-    for (;; index = (index + 1) & mask) {
-      Slot& slot = slots_[index];
-      if (slot.stamp != stamp_) {
-        slot = {key, stamp_};
-        return true;
-      }
-      if (slot.key == key) return false;
-    }
-  }
-
-  void grow() {
-    std::vector<const void*> keys;
-    for (const Slot& slot : slots_)
-      if (slot.stamp == stamp_) keys.push_back(slot.key);
-    slots_.assign(2 * slots_.size(), Slot{});
-    --shift_;
-    stamp_ = 1;
-    for (const void* key : keys) place(key);
-  }
-
-  std::vector<Slot> slots_ = std::vector<Slot>(128);
-  int shift_ = 64 - 7;  // 2^7 = 128 slots
-  std::size_t size_ = 0;
-  std::uint32_t stamp_ = 1;
-};
-
 // Per-thread scratch of the star walk.
 struct StarScratch {
-  AddressSet cells_seen, vertices_seen;
+  detail::AddressMap cells_seen, vertices_seen;
   std::vector<CellHandle> pending;
 };
 
@@ -239,10 +189,10 @@ void finite_star_3(const Delaunay& triangulation, VertexHandle v, StarScratch& s
     for (int j = 0; j < 4; ++j) {
       if (j == v_in_cell) continue;
       const VertexHandle x = cell->vertex(j);
-      if (scratch.vertices_seen.insert(&*x) && is_site(triangulation, x)) neighbors.push_back(x->info());
+      if (scratch.vertices_seen.insert(&*x).second && is_site(triangulation, x)) neighbors.push_back(x->info());
       // The face opposite x contains v: its other cell is incident to v too.
       const CellHandle next = cell->neighbor(j);
-      if (scratch.cells_seen.insert(&*next)) {
+      if (scratch.cells_seen.insert(&*next).second) {
         // The walk is bound by memory latency (cells are scattered in memory): start loading
         // the cell now, it is read once the cells queued before it are done.
         __builtin_prefetch(&*next);
@@ -319,7 +269,7 @@ void triangulate_sites(const Points& points, const DelaunayOptions& options, Wit
 
     // (2) Range insertion of (point, row) pairs: CGAL spatially sorts them, then inserts the first
     // ones (until dimension 3) sequentially and the rest in parallel under the lock grid.
-    std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input = perturbed_sites(points, sites.representatives);
+    std::vector<std::pair<Kernel::Point_3, Eigen::Index>> input = perturbed_sites(points, sites.representatives, sites.centre);
 #ifdef CGAL_LINKED_WITH_TBB
     const std::unique_ptr<Delaunay::Lock_data_structure> lock_grid = concurrency > 1 ? make_lock_grid(input) : nullptr;
     Delaunay triangulation(Kernel(), lock_grid.get());  // no lock grid: sequential insertion
@@ -347,7 +297,9 @@ void triangulate_sites(const Points& points, const DelaunayOptions& options, Wit
       exact.insert(input.begin(), input.end());
       triangulation.swap(exact);
       frame_size = 0;
+      sites.centre.setZero();
     }
+    sites.framed = frame_size > 0;
     input = {};
     sites.representatives = {};
     if (triangulation.number_of_vertices() != site_count + frame_size)
@@ -475,6 +427,49 @@ DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions
         const std::vector<Eigen::Index>& list = walker.neighbors_of(vertices[k]);
         const Eigen::Index site = vertices[k]->info();
         visit(site, sites.copy_count[static_cast<std::size_t>(site)], std::span<const Eigen::Index>(list));
+      }
+      reporter.add(range.size());
+    });
+    reporter.finish();
+    result.site_of = std::move(sites.site_of);
+    result.copy_count = std::move(sites.copy_count);
+  });
+  return result;
+}
+
+DelaunaySites for_each_voronoi_cell(const Points& points, const DelaunayOptions& options, const CellVisitor& visit,
+                                    const ProgressCallback& progress) {
+  if (!(options.offset_radius > 0.0))
+    throw std::invalid_argument("for_each_voronoi_cell: offset_radius must be > 0, got " + std::to_string(options.offset_radius));
+  DelaunaySites result;
+  triangulate_sites(points, options, [&](const Delaunay& triangulation, Sites& sites) {
+    // Inside the frame every tetrahedron around a site is finite and the cells are bounded, so
+    // the stars can be read as cells (voronoi/star_cell.h); elsewhere every cell is clipped.
+    const bool read_stars = sites.framed && triangulation.dimension() == 3;
+    const std::vector<VertexHandle> vertices = site_vertices(triangulation);
+    StarScratchSet scratch;
+    tbb::enumerable_thread_specific<detail::StarCellScratch<Delaunay>> star_cell_scratch;
+    detail::ProgressReporter reporter(progress, vertices.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, vertices.size(), 256), [&](const tbb::blocked_range<std::size_t>& range) {
+      StarWalker walker(triangulation, scratch);
+      detail::StarCellScratch<Delaunay>& star_scratch = star_cell_scratch.local();
+      thread_local ConvexCell cell;
+      for (std::size_t k = range.begin(); k != range.end(); ++k) {
+        const VertexHandle v = vertices[k];
+        const Eigen::Index site = v->info();
+        const Eigen::Vector3d p = points.row(site).transpose();
+        // Exact coordinates relative to p: the cloud's for sites, the triangulated ones moved
+        // back by the centre for the frame's corners (whose bisectors lie beyond the cube).
+        const auto relative = [&](VertexHandle w) -> Eigen::Vector3d {
+          if (w->info() >= 0) return points.row(w->info()).transpose() - p;
+          const Kernel::Point_3& corner = w->point();
+          return Eigen::Vector3d(corner.x() + sites.centre[0], corner.y() + sites.centre[1], corner.z() + sites.centre[2]) - p;
+        };
+        if (!read_stars || !detail::read_star_cell(triangulation, v, relative, options.offset_radius, star_scratch, cell)) {
+          const std::vector<Eigen::Index>& list = walker.neighbors_of(v);
+          detail::clip_by_neighbors(points, site, list.data(), list.data() + list.size(), options.offset_radius, cell);
+        }
+        visit(site, sites.copy_count[static_cast<std::size_t>(site)], cell);
       }
       reporter.add(range.size());
     });

@@ -14,6 +14,9 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
 
 namespace vcm {
 namespace {
@@ -94,6 +97,45 @@ TEST(CellSecondMoment, ThinPrismsAtTheBenchmarkRadius) {
     const Covariance computed = prism_moment(0.2, box[0], box[1], box[2], box[3]);
     const Covariance expected = prism_moment_by_quadrature(0.2, box[0], box[1], box[2], box[3]);
     EXPECT_LE((computed - expected).norm(), 1e-12 * expected.norm()) << computed << "\n\n" << expected;
+  }
+}
+
+
+// The cell of the corner (1, 0, 0) among the tetrahedron's corners 0, e1, e2, e3, at R = 1: the
+// cube [−1, 1]³ cut by x ≥ −1/2, y − x ≤ 1, z − x ≤ 1. The bisector faces y − x = 1 and z − x = 1
+// have their foot on an edge and an edge tangent to their circle (distance h = a = 1/√2 from
+// the foot), so rounding decides whether that edge crosses the circle. Moving the vertices by
+// 1e-15 once put the whole tangent edge inside the disc: V off by 1%, and no longer symmetric in
+// y and z as the cell is. Now the moment stays within the rounding of a crossing that tangent
+// (√ε of its scale) for any such move.
+TEST(CellSecondMoment, AnEdgeTangentToAFacesCircleIsOutsideTheDisc) {
+  ConvexCell cell;
+  cell.reset_to_cube(1.0);
+  const double tolerance = 1e-12;
+  cell.clip(Eigen::Vector3d(-1, 0, 0), 0.5, tolerance);
+  cell.clip(Eigen::Vector3d(-1, 1, 0), 1.0, tolerance);
+  cell.clip(Eigen::Vector3d(-1, 0, 1), 1.0, tolerance);
+  const Covariance exact = cell_second_moment(cell, 1.0);
+  EXPECT_NEAR(exact(1, 1), exact(2, 2), 1e-12);
+  std::uint64_t state = 7;
+  const auto tiny = [&] {  // uniform in [−1e-15, 1e-15], a fixed sequence
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return (static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5) * 2e-15;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Eigen::Vector3d> vertices = cell.vertices();
+    for (Eigen::Vector3d& vertex : vertices) vertex += Eigen::Vector3d(tiny(), tiny(), tiny());
+    std::vector<CellFace> faces = cell.faces();
+    std::vector<std::uint32_t> loops;
+    for (CellFace& face : faces) {
+      const std::span<const std::uint32_t> loop = cell.loop(face);
+      face.first = static_cast<std::uint32_t>(loops.size());
+      loops.insert(loops.end(), loop.begin(), loop.end());
+    }
+    ConvexCell moved;
+    moved.swap_in(vertices, faces, loops);
+    const Covariance moment = cell_second_moment(moved, 1.0);
+    EXPECT_LT((moment - exact).norm(), 1e-7 * exact.norm()) << "trial " << trial;
   }
 }
 

@@ -66,12 +66,15 @@ TEST(Estimate, WhereTheFitFailsTheCurvatureIsEquationSixTen) {
   vcm::EstimateOptions ratios = fit;
   ratios.curvature = vcm::CurvatureEstimator::EigenvalueRatios;
   const vcm::Estimates with_fit = vcm::estimate(points, fit), with_ratios = vcm::estimate(points, ratios);
-  double ratio_sum = 0.0;
+  // The rows' eq. 6.10 curvatures are 0 (their tangential eigenvalues vanish once the cells'
+  // thickness is removed), as the fit's fallback is; its directions are unit eigenvectors, the
+  // fallback's zero vectors, so they tell the two apart.
   for (Eigen::Index i = sphere; i < points.rows(); ++i) {
-    ratio_sum += with_ratios.principal_curvatures(i, 0);
     EXPECT_EQ(with_fit.principal_curvatures.row(i), with_ratios.principal_curvatures.row(i)) << "row " << i;
+    EXPECT_EQ(with_fit.principal_directions.row(i), with_ratios.principal_directions.row(i)) << "row " << i;
+    EXPECT_NEAR(with_fit.principal_directions.row(i).head<3>().norm(), 1.0, 1e-12)
+        << "eq. 6.10 is not the fit's zero fallback, row " << i;
   }
-  EXPECT_GT(ratio_sum, 0.0) << "eq. 6.10 is not the fit's zero fallback on the rows";
   double fitted_k1 = 0.0;
   for (Eigen::Index i = 0; i < sphere; ++i) fitted_k1 += with_fit.principal_curvatures(i, 0) / static_cast<double>(sphere);
   EXPECT_NEAR(fitted_k1, 1.0, 0.05);

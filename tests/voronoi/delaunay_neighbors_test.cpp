@@ -486,5 +486,50 @@ TEST(DelaunayNeighbors, RejectsBadInput) {
   EXPECT_THROW((void)delaunay_neighbors(points), std::invalid_argument);
 }
 
+// for_each_voronoi_cell hands each distinct site, once, a cell whose part in B(p, R) is the cube
+// clipped by its list's bisectors: the same second moment within 1e-12, whether the cell was read
+// from the star or (a frame corner, a flat tetrahedron: the sphere's points near its hull, a
+// planar grid) clipped; and the same bits on one and two threads.
+TEST(DelaunayNeighbors, EachVoronoiCellIsTheClippedCube) {
+  std::vector<std::pair<Points, double>> clouds;
+  Points noisy = testing::sphere_points(3000, 1.0, 8);
+  std::mt19937 random(3);
+  std::normal_distribution<double> gaussian(0.0, 0.01);
+  for (Eigen::Index i = 0; i < noisy.rows(); ++i)
+    for (int axis = 0; axis < 3; ++axis) noisy(i, axis) += gaussian(random);
+  noisy.row(10) = noisy.row(11);  // a copy: one site, visited once
+  clouds.emplace_back(noisy, 0.1);
+  clouds.emplace_back(testing::planar_grid(12, 0.1), 0.25);
+  for (const auto& [points, offset_radius] : clouds) {
+    const DelaunayNeighbors lists = delaunay_neighbors(points, {.offset_radius = offset_radius});
+    std::vector<std::vector<Covariance>> moments(2, std::vector<Covariance>(static_cast<std::size_t>(points.rows()), Covariance::Zero()));
+    for (const int threads : {1, 2}) {
+      std::mutex mutex;
+      std::vector<int> visits(static_cast<std::size_t>(points.rows()), 0);
+      const DelaunaySites sites = for_each_voronoi_cell(
+          points, {.threads = threads, .offset_radius = offset_radius}, [&](Eigen::Index site, int, const ConvexCell& cell) {
+            const Covariance moment = cell_second_moment(cell, offset_radius);
+            const std::lock_guard lock(mutex);
+            ++visits[static_cast<std::size_t>(site)];
+            moments[static_cast<std::size_t>(threads - 1)][static_cast<std::size_t>(site)] = moment;
+          });
+      EXPECT_EQ(sites.site_of, lists.site_of);
+      for (Eigen::Index i = 0; i < points.rows(); ++i) {
+        const auto row = static_cast<std::size_t>(i);
+        EXPECT_EQ(visits[row], lists.site_of[row] == i ? 1 : 0) << i;
+        if (lists.site_of[row] != i) continue;
+        ConvexCell clipped;
+        detail::clip_by_neighbors(points, i, lists.indices.data() + lists.offsets[row],
+                                  lists.indices.data() + lists.offsets[row + 1], offset_radius, clipped);
+        const Covariance reference = cell_second_moment(clipped, offset_radius);
+        EXPECT_LT((moments[static_cast<std::size_t>(threads - 1)][row] - reference).norm(), 1e-12 * reference.norm()) << i;
+      }
+    }
+    EXPECT_EQ(moments[0], moments[1]);
+  }
+  EXPECT_THROW((void)for_each_voronoi_cell(noisy, {.offset_radius = 0.0}, [](Eigen::Index, int, const ConvexCell&) {}),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace vcm

@@ -32,6 +32,16 @@ class ConvexCell {
   /// Resets to the cube [−half_side, half_side]³.
   void reset_to_cube(double half_side);
 
+  /// Replaces the cell by the polytope given as its vertices and faces (each face's loop indexes
+  /// `vertices`, counter-clockwise about its outward unit normal), swapped in: the arguments get
+  /// the cell's previous storage, for reuse. Not checked: the caller builds a convex polytope
+  /// (a Voronoi cell read from a Delaunay star, src/voronoi/star_cell.h).
+  void swap_in(std::vector<Eigen::Vector3d>& vertices, std::vector<CellFace>& faces, std::vector<std::uint32_t>& loops) {
+    vertices_.swap(vertices);
+    faces_.swap(faces);
+    loops_.swap(loops);
+  }
+
   /// Keeps {x : normal·x ≤ offset}. normal need not be unit. Vertices within `tolerance` of the
   /// plane (in units of x) count as on it, so a plane through a vertex or an edge — co-spherical
   /// samples, square grids — changes nothing and adds no sliver face. A plane within 1000

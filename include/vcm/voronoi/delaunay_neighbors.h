@@ -9,6 +9,7 @@
 #pragma once
 
 #include "vcm/types.h"
+#include "vcm/voronoi/convex_cell.h"
 
 #include <cstddef>
 #include <functional>
@@ -107,5 +108,22 @@ using StarVisitor = std::function<void(Eigen::Index site, int copy_count, std::s
 /// @throws as delaunay_neighbors(), and whatever visit throws
 DelaunaySites for_each_delaunay_star(const Points& points, const DelaunayOptions& options, const StarVisitor& visit,
                                      const ProgressCallback& progress = nullptr);
+
+/// visit(site, copy_count, cell): as StarVisitor, with the site's Voronoi cell instead of its list.
+using CellVisitor = std::function<void(Eigen::Index site, int copy_count, const ConvexCell& cell)>;
+
+/// The Voronoi cell of every distinct site, from the same triangulation as for_each_delaunay_star,
+/// handed to `visit` in parallel, in no set order (`cell` valid only during the call), centred at
+/// the site: a convex polytope whose intersection with the ball B(0, R), R = options.offset_radius
+/// > 0, is Vor(p) ∩ B(p, R) − p, computed from the cloud's exact coordinates. Where the frame holds
+/// (see delaunay_neighbors()) it is the whole cell, its vertices the circumcentres of the
+/// tetrahedra around the site; where a tetrahedron there is nearly flat, a circumcentre lies
+/// beyond 1000 R, or there is no frame, it is the cube [−R, R]³ clipped by the bisectors of the
+/// site's list (the two agree within 1e-13 of the cell's second moment where both apply; see
+/// src/voronoi/star_cell.h). progress(done, total) counts sites, from the calling thread.
+/// @throws as delaunay_neighbors(), std::invalid_argument if options.offset_radius is not > 0,
+///         and whatever visit throws
+DelaunaySites for_each_voronoi_cell(const Points& points, const DelaunayOptions& options, const CellVisitor& visit,
+                                    const ProgressCallback& progress = nullptr);
 
 }  // namespace vcm
