@@ -7,7 +7,8 @@ namespace vcm {
 
 /// How each Voronoi cell is found; both give the exact cell (they are compared in the tests).
 enum class CellMethod {
-  Delaunay,   //!< clip by the Delaunay neighbours from one global triangulation (CGAL, parallel)
+  Delaunay,   //!< read from one global Delaunay triangulation (CGAL, parallel): the cell from the
+              //!< star of p where that is accurate, else the cube clipped by p's neighbours' bisectors
   Certified,  //!< clip by nearest samples, then certify every vertex with nearest-neighbour
               //!< queries (docs/method.md, "The Voronoi cell, exact for any R"): no global structure, but each certificate query
               //!< costs more the larger the empty ball: slow for large R
@@ -27,9 +28,9 @@ struct VoronoiCovarianceOptions {
 
 /// Voronoi covariance measure of every point (paper §2.2, eq. 2.1), C = points, R = offset_radius:
 ///   V(p) = ∫ over Vor_C(p) ∩ B(p,R) of (x − p)(x − p)ᵀ dx
-/// Exact: the cube [−R,R]³ around p is clipped by the bisectors of p's Delaunay neighbours (or
-/// by nearest samples with a certificate, CellMethod::Certified), so it is the true cell whatever
-/// R is; the ball is integrated in closed form along radii (docs/method.md, "Exact integration").
+/// Exact: the cell of p read from its Delaunay star, or the cube [−R,R]³ around p clipped by the
+/// bisectors of p's Delaunay neighbours (for_each_voronoi_cell), or by nearest samples with a
+/// certificate (CellMethod::Certified), so it is the true cell whatever R is; the ball is integrated in closed form along radii (docs/method.md, "Exact integration").
 /// Cost per point follows the number of faces of the cell, not the number of samples within 2R. Work is centred at p in double precision, so
 /// translating the cloud by 1e6 leaves every V(p) unchanged up to the rounding of the input.
 ///

@@ -48,8 +48,8 @@ struct DelaunayOptions {
 /// (relative to the distance between its two sites, since that is at least either site's nearest
 /// distance), so the lists are those of a cloud within 1e-9 of C: a neighbour can be missing only
 /// if its facet is that thin (or zero), and a listed one that is not a true neighbour only
-/// touches or misses the cell. The cells themselves are clipped from the exact coordinates
-/// (compute_vcm), and the tests hold them to 1e-6 of an independent reference on degenerate clouds
+/// touches or misses the cell. The cells themselves are computed from the exact coordinates
+/// (for_each_voronoi_cell, compute_vcm), and the tests hold them to 1e-6 of an independent reference on degenerate clouds
 /// (grids, co-spherical, coplanar, duplicates). The perturbed sites are in general position, so the
 /// triangulation is unique: independent of insertion order, hence of the thread count.
 ///
