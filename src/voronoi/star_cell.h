@@ -22,7 +22,8 @@
 // vertices' rounding, on where the frame is, which a tile of the cloud puts elsewhere.
 // Determinism: the faces come in the order of their neighbours' rows, each loop from its
 // tetrahedron of smallest key, each circumcentre from its corners in row order, so the cell's
-// bits do not depend on how CGAL stored the star (which depends on the threads that built it).
+// bits do not depend on how CGAL stored the star (which depends on the threads that built it),
+// except by the summation order where a cube plane meets a vertex (see the cube's clips below).
 // Why it pays: one circumcentre per tetrahedron of the star, against a clip of the whole cell by
 // every neighbour's bisector (about 14, each rewriting the cell's ~20 vertices).
 #pragma once
@@ -204,7 +205,9 @@ bool read_star_cell(const Triangulation& triangulation, typename Triangulation::
     scratch.faces.push_back(face);
   }
   // The cube's clips below compute each new vertex from the inside end of its edge, so the cell
-  // they leave does not depend on the order of the vertices, only of the faces and loops.
+  // they leave depends on the order of the vertices (that of CGAL's storage) only where a cube
+  // plane passes through a vertex within the clip's tolerance (1e-12 R): there the new face's loop
+  // is ordered from the vertices on the plane, and its sums round in another order.
   const bool beyond_cube = farthest_vertex_squared > 3.0 * offset_radius * offset_radius;
   cell.swap_in(scratch.vertices, scratch.faces, scratch.loops);
   // A cell reaching beyond the cube's corners is cut down to the cube, as the clipping
