@@ -30,12 +30,6 @@ class AddressMap {
     return {slot->value, inserted};
   }
 
-  /// The value of a key that was inserted since the last clear().
-  [[nodiscard]] std::uint32_t at(const void* key) const {
-    for (std::size_t index = home(key);; index = (index + 1) & (slots_.size() - 1))
-      if (slots_[index].key == key && slots_[index].stamp == stamp_) return slots_[index].value;
-  }
-
  private:
   struct Slot {
     const void* key = nullptr;

@@ -54,7 +54,7 @@ inline constexpr std::uint32_t kSelf = 0xFFFFFFFFu;
 template <class Triangulation>
 struct StarCellScratch {
   AddressMap cell_index;   // tetrahedron → its circumcentre's index
-  AddressMap neighbor_index;  // neighbour vertex → its index in `neighbors`
+  AddressMap neighbor_index;  // neighbour vertex → its index in order of discovery
   std::vector<typename Triangulation::Cell_handle> tetrahedra;
   // Per tetrahedron, by CGAL's vertex index j: the neighbour at j (kSelf at v) and the index of the
   // tetrahedron across the face opposite j, so that the loops walk these arrays, not CGAL's cells.
@@ -63,13 +63,26 @@ struct StarCellScratch {
   };
   std::vector<Tetrahedron> around;
   std::vector<std::uint32_t> first_tetrahedron;  // per neighbour, a tetrahedron that holds it
-  std::vector<typename Triangulation::Vertex_handle> neighbors;        // in order of discovery
-  std::vector<Eigen::Vector3d> neighbor_offsets;                      // relative(neighbor), each read once
+  std::vector<Eigen::Vector3d> neighbor_offsets;  // relative(neighbour), in order of discovery, each read once
   std::vector<std::array<Eigen::Index, 3>> tetrahedron_keys;  // per tetrahedron, its other vertices' infos, sorted
   std::vector<std::pair<Eigen::Index, std::uint32_t>> face_order;  // (info, index) of the neighbours, by info
   std::vector<Eigen::Vector3d> vertices;
   std::vector<CellFace> faces;
   std::vector<std::uint32_t> loops;
+
+  void clear() {
+    cell_index.clear();
+    neighbor_index.clear();
+    tetrahedra.clear();
+    around.clear();
+    first_tetrahedron.clear();
+    neighbor_offsets.clear();
+    tetrahedron_keys.clear();
+    face_order.clear();
+    vertices.clear();
+    faces.clear();
+    loops.clear();
+  }
 };
 
 // The two indices of a tetrahedron other than i and j, in the order (x, y) that makes (i, j, x, y)
@@ -95,18 +108,7 @@ bool read_star_cell(const Triangulation& triangulation, typename Triangulation::
                     ConvexCell& cell) {
   using CellHandle = typename Triangulation::Cell_handle;
   using VertexHandle = typename Triangulation::Vertex_handle;
-  scratch.cell_index.clear();
-  scratch.neighbor_index.clear();
-  scratch.tetrahedra.clear();
-  scratch.first_tetrahedron.clear();
-  scratch.neighbors.clear();
-  scratch.face_order.clear();
-  scratch.neighbor_offsets.clear();
-  scratch.tetrahedron_keys.clear();
-  scratch.around.clear();
-  scratch.vertices.clear();
-  scratch.faces.clear();
-  scratch.loops.clear();
+  scratch.clear();
 
   // The tetrahedra around v, breadth first across their faces through v (as finite_star_3), each
   // with its circumcentre relative to p.
@@ -130,10 +132,10 @@ bool read_star_cell(const Triangulation& triangulation, typename Triangulation::
       // A frame corner (negative info) or the infinite vertex: the cell would depend on where the
       // frame is, which a tile of the cloud puts elsewhere; the clipped cube does not.
       if (triangulation.is_infinite(w) || w->info() < 0) return false;
-      const auto [neighbor, is_new] = scratch.neighbor_index.insert(&*w, static_cast<std::uint32_t>(scratch.neighbors.size()));
+      const auto discovered = static_cast<std::uint32_t>(scratch.neighbor_offsets.size());
+      const auto [neighbor, is_new] = scratch.neighbor_index.insert(&*w, discovered);
       if (is_new) {
-        scratch.face_order.emplace_back(w->info(), static_cast<std::uint32_t>(scratch.neighbors.size()));
-        scratch.neighbors.push_back(w);
+        scratch.face_order.emplace_back(w->info(), discovered);
         scratch.neighbor_offsets.push_back(relative(w));
         scratch.first_tetrahedron.push_back(static_cast<std::uint32_t>(next));
       }

@@ -117,10 +117,10 @@ using CellVisitor = std::function<void(Eigen::Index site, int copy_count, const 
 /// the site: a convex polytope whose intersection with the ball B(0, R), R = options.offset_radius
 /// > 0, is Vor(p) ∩ B(p, R) − p, computed from the cloud's exact coordinates. Where the frame holds
 /// (see delaunay_neighbors()) it is the whole cell, its vertices the circumcentres of the
-/// tetrahedra around the site; where a tetrahedron there is nearly flat, a circumcentre lies
-/// beyond 1000 R, or there is no frame, it is the cube [−R, R]³ clipped by the bisectors of the
-/// site's list (the two agree within 1e-13 of the cell's second moment where both apply; see
-/// src/voronoi/star_cell.h). progress(done, total) counts sites, from the calling thread.
+/// tetrahedra around the site (cut to the cube [−R, R]³ where they reach beyond its corners);
+/// where a tetrahedron there is nearly flat or holds a frame corner, a circumcentre lies beyond
+/// 1000 R, or there is no frame, it is the cube clipped by the bisectors of the site's list (the
+/// two agree within 1e-12 of the cell's second moment, tested; see src/voronoi/star_cell.h). progress(done, total) counts sites, from the calling thread.
 /// @throws as delaunay_neighbors(), std::invalid_argument if options.offset_radius is not > 0,
 ///         and whatever visit throws
 DelaunaySites for_each_voronoi_cell(const Points& points, const DelaunayOptions& options, const CellVisitor& visit,
